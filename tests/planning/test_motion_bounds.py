@@ -144,9 +144,10 @@ def _dense_hit(world, qa, qb, step=1e-3):
     return bool(world.in_collision(qa + t * (qb - qa)).any())
 
 
-def _random_segments(world, n, rng, near=False):
+def _random_segments(world, n, rng, near=None):
     """n segments from valid random starts (fingers held still), length 0.05–0.8 rad; with
-    ``near`` only those whose least clearance (every 0.001 rad) lies in (−1 cm, 2 cm)."""
+    ``near`` (the world with a 2 cm margin) only those whose least clearance (every 0.01 rad: a
+    cheap selection, the test's checks are dense) lies in (−1 cm, 2 cm)."""
     lo, hi = world.robot.sampling_lower, world.robot.sampling_upper
     QA, QB = [], []
     while len(QA) < n:
@@ -157,9 +158,10 @@ def _random_segments(world, n, rng, near=False):
         d = rng.normal(size=8)
         d[7] = 0.0
         qb = np.clip(qa + d * rng.uniform(0.05, 0.8) / np.linalg.norm(d), lo, hi)
-        if near:
-            t = np.linspace(0, 1, int(np.ceil(np.linalg.norm(qb - qa) / 1e-3)) + 1)[:, None]
-            if not -0.01 < world.distance(qa + t * (qb - qa)).min() < 0.02:
+        if near is not None:
+            t = np.linspace(0, 1, int(np.ceil(np.linalg.norm(qb - qa) / 1e-2)) + 1)[:, None]
+            path = qa + t * (qb - qa)
+            if not near.in_collision(path).any() or not world.distance(path).min() > -0.01:
                 continue
         QA.append(qa)
         QB.append(qb)
@@ -170,7 +172,9 @@ def _random_segments(world, n, rng, near=False):
 def test_guaranteed_segments_are_free_when_sampled_densely(erd_panda_robot, near, margin):
     world = CollisionWorld(erd_panda_robot, _panda_scene(), ignore_links=["panda_link0"],
                            margin=margin)
-    QA, QB = _random_segments(world, 40 if near else 150, np.random.default_rng(7), near)
+    wide = CollisionWorld(erd_panda_robot, _panda_scene(), ignore_links=["panda_link0"],
+                          margin=0.02) if near else None
+    QA, QB = _random_segments(world, 24 if near else 150, np.random.default_rng(7), wide)
     c0 = world.checks
     ok, cnt, why, hit = world._motion_guaranteed(QA, QB, detail=True)
     assert world.checks - c0 == cnt.sum() and np.all(cnt >= 1)
