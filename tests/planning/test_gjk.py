@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
+import mantis as mt
 from mantis._kernels import narrow as _nk
 from mantis.planning.collision import (CollisionWorld, _pack, _pack_graphs, shapes_collide,
                                        signed_distance)
@@ -174,3 +175,41 @@ def test_panda_hulls_never_report_contact_free(erd_panda_robot, margin):
         n = max(1, int(np.ceil(np.linalg.norm(b - a) / w.resolution - 1e-12)))
         P = a + np.arange(1, n + 1)[:, None] / n * (b - a)
         assert o == (not np.any(w.distance(P) < margin))
+
+
+def test_world_distance_is_coal_distance_of_the_posed_pieces(erd_panda_robot):
+    """The least signed distance of the default hull model (convex pieces, self-collision on)
+    at random collision-free configurations equals the least coal distance over the same
+    pairs of posed pieces (1e-9), and a configuration in penetration reads negative."""
+    boxes = [box([0.6, 0.8, 0.02], [0.6, 0, z]) for z in (0.1, 0.4, 0.7)] + \
+        [box([1.5, 1.5, 0.02], [0, 0, -0.02]), box([0.2, 0.2, 0.2], [-0.4, 0.3, 0.5])]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        w = CollisionWorld(erd_panda_robot, boxes, ignore_links=["panda_link0"])
+    rng = np.random.default_rng(11)
+    Q = rng.uniform(w.lower, w.upper, (120, w.robot.nq))
+    d = w.distance(Q)
+    nr = len(w.link_shapes)
+    pieces = [s for _, s in w.link_shapes] + list(w.obstacles)
+    hulls = []
+    for s in pieces:
+        pts = coal.StdVec_Vec3s()
+        for v in np.asarray(s.vertices, float):
+            pts.append(v)
+        hulls.append(coal.Convex.convexHull(pts, False, "Qt"))
+    free = 0
+    for q, dq in zip(Q, d):
+        T = mt.fk_all(w.robot, q)
+        poses = [T[w.robot.frame_names.index(w.robot.link_names[link])] for link, _ in
+                 w.link_shapes] + [np.eye(4)] * len(w.obstacles)
+        ref = np.inf
+        for a, b in w._all_pairs:
+            res = coal.DistanceResult()
+            dc = coal.distance(hulls[a], _tf(poses[a]), hulls[b], _tf(poses[b]), _request(), res)
+            ref = min(ref, dc - pieces[a].radius - pieces[b].radius)
+        if ref > 1e-6:
+            free += 1
+            assert dq == pytest.approx(ref, abs=1e-9)
+        elif ref < -1e-6:
+            assert dq < 0.0
+    assert free >= 20 and nr > 0

@@ -16,6 +16,7 @@ import numpy as np
 from ._jit import inline_kernel, kernel
 from .distance import INF, gjk, sat_depth, segbox_dist, segseg_dist
 from .forward import fk_all_nodes
+from .narrow import _box_culled, _centres, _start, gjk_distance
 
 @kernel
 def pair_sd(sa, sb, si, sf, Vw, Nw, Ew, Cw, W, v):
@@ -54,40 +55,47 @@ def pair_sd(sa, sb, si, sf, Vw, Nw, Ew, Cw, W, v):
     return -(p + r)
 
 
+@inline_kernel
+def pose_shape(s, T, si, sf, V, N, E, Vw, Nw, Ew, Cw):
+    """World copies of robot-fixed shape s (vertices, normals, edges, sphere centre, AABB) at
+    the node poses T; a world shape is left as it is."""
+    nd = si[s, 0]
+    if nd < 0:
+        return
+    R = T[nd]
+    for rng in range(3):
+        if rng == 0:
+            A = V; B = Vw; j0 = si[s, 1]; j1 = si[s, 2]  # noqa: E702
+        elif rng == 1:
+            A = N; B = Nw; j0 = si[s, 3]; j1 = si[s, 4]  # noqa: E702
+        else:
+            A = E; B = Ew; j0 = si[s, 5]; j1 = si[s, 6]  # noqa: E702
+        for j in range(j0, j1):
+            x = A[j, 0]
+            y = A[j, 1]
+            z = A[j, 2]
+            B[j, 0] = R[0, 0] * x + R[0, 1] * y + R[0, 2] * z
+            B[j, 1] = R[1, 0] * x + R[1, 1] * y + R[1, 2] * z
+            B[j, 2] = R[2, 0] * x + R[2, 1] * y + R[2, 2] * z
+            if rng == 0:
+                B[j, 0] += R[0, 3]
+                B[j, 1] += R[1, 3]
+                B[j, 2] += R[2, 3]
+    x = sf[s, 1]
+    y = sf[s, 2]
+    z = sf[s, 3]
+    Cw[s, 0] = R[0, 0] * x + R[0, 1] * y + R[0, 2] * z + R[0, 3]
+    Cw[s, 1] = R[1, 0] * x + R[1, 1] * y + R[1, 2] * z + R[1, 3]
+    Cw[s, 2] = R[2, 0] * x + R[2, 1] * y + R[2, 2] * z + R[2, 3]
+    _aabb(s, si, sf, Vw, Cw)
+
+
 @kernel
 def pose_shapes(q, fd, idd, T, si, sf, V, N, E, Vw, Nw, Ew, Cw):
     """FK of every node, then world copies of the robot-fixed shapes; returns the FK status."""
     st = fk_all_nodes(q, fd, idd, T)
     for s in range(si.shape[0]):
-        nd = si[s, 0]
-        if nd < 0:
-            continue
-        R = T[nd]
-        for rng in range(3):
-            if rng == 0:
-                A = V; B = Vw; j0 = si[s, 1]; j1 = si[s, 2]  # noqa: E702
-            elif rng == 1:
-                A = N; B = Nw; j0 = si[s, 3]; j1 = si[s, 4]  # noqa: E702
-            else:
-                A = E; B = Ew; j0 = si[s, 5]; j1 = si[s, 6]  # noqa: E702
-            for j in range(j0, j1):
-                x = A[j, 0]
-                y = A[j, 1]
-                z = A[j, 2]
-                B[j, 0] = R[0, 0] * x + R[0, 1] * y + R[0, 2] * z
-                B[j, 1] = R[1, 0] * x + R[1, 1] * y + R[1, 2] * z
-                B[j, 2] = R[2, 0] * x + R[2, 1] * y + R[2, 2] * z
-                if rng == 0:
-                    B[j, 0] += R[0, 3]
-                    B[j, 1] += R[1, 3]
-                    B[j, 2] += R[2, 3]
-        x = sf[s, 1]
-        y = sf[s, 2]
-        z = sf[s, 3]
-        Cw[s, 0] = R[0, 0] * x + R[0, 1] * y + R[0, 2] * z + R[0, 3]
-        Cw[s, 1] = R[1, 0] * x + R[1, 1] * y + R[1, 2] * z + R[1, 3]
-        Cw[s, 2] = R[2, 0] * x + R[2, 1] * y + R[2, 2] * z + R[2, 3]
-        _aabb(s, si, sf, Vw, Cw)
+        pose_shape(s, T, si, sf, V, N, E, Vw, Nw, Ew, Cw)
     return st
 
 
@@ -121,13 +129,20 @@ def scratch_init(fd, si, sf, V, N, E):
 
 
 @kernel
-def distance_batch(Q, fd, idd, si, sf, V, N, E, pairs, dout, pout):
-    """dout[n] = the least signed distance over the pairs at Q[n], pout[n] = that pair's row."""
+def distance_batch(Q, fd, idd, si, sf, V, N, E, AP, AJ, HT, pairs, dout, pout):
+    """dout[n] = the least signed distance over the pairs at Q[n], pout[n] = that pair's row.
+
+    A pair is skipped when its bounding spheres (or a world box) prove it farther than the best
+    so far; separated polytopes run GJK in the link frames with hill-climbing supports
+    (:func:`.narrow.gjk_distance`, stopping once it proves the pair farther than the best);
+    only segments (capsules, spheres) and penetrating pairs are moved to the world for their
+    closed forms and the SAT depth."""
     T, Vw, Nw, Ew, Cw, W, v = scratch_init(fd, si, sf, V, N, E)
     for n in range(Q.shape[0]):
-        st = pose_shapes(Q[n], fd, idd, T, si, sf, V, N, E, Vw, Nw, Ew, Cw)
+        st = fk_all_nodes(Q[n], fd, idd, T)
         if st:
             return st
+        _centres(si, sf, T, Cw)
         best = INF
         bp = -1
         for p in range(pairs.shape[0]):
@@ -138,6 +153,20 @@ def distance_batch(Q, fd, idd, si, sf, V, N, E, pairs, dout, pout):
             dz = Cw[a, 2] - Cw[b, 2]
             if math.sqrt(dx * dx + dy * dy + dz * dz) - sf[a, 4] - sf[b, 4] >= best:
                 continue  # a lower bound already above the best
+            r = sf[a, 0] + sf[b, 0]
+            if best < INF and _box_culled(a, b, si, sf, N, Cw, best):
+                continue
+            if si[a, 2] - si[a, 1] > 2 and si[b, 2] - si[b, 1] > 2:
+                vx, vy, vz = _start(a, b, si, sf, N, Cw)
+                dc = gjk_distance(a, b, best + r, vx, vy, vz, si, V, AP, AJ, HT, T, W, v)
+                if dc >= 0.0:
+                    d = dc - r
+                    if d < best:
+                        best = d
+                        bp = p
+                    continue
+            pose_shape(a, T, si, sf, V, N, E, Vw, Nw, Ew, Cw)
+            pose_shape(b, T, si, sf, V, N, E, Vw, Nw, Ew, Cw)
             d = pair_sd(a, b, si, sf, Vw, Nw, Ew, Cw, W, v)
             if d < best:
                 best = d

@@ -298,6 +298,54 @@ def gjk_hit(a, b, tau, vx, vy, vz, si, V, AP, AJ, HT, T, W, v, dv):
     return hit
 
 
+@kernel
+def gjk_distance(a, b, bound, vx, vy, vz, si, V, AP, AJ, HT, T, W, v):
+    """Distance between the cores of shapes a and b when it is below ``bound`` (to a relative
+    1e-10); a value ≥ ``bound`` (a proven lower bound) once a support plane shows it is not;
+    −1 when the cores meet. Starts from direction v (nonzero). Every simplex point is an upper
+    bound and the least one is returned: rounding can make GJK cycle between two simplices near
+    convergence."""
+    bb = bound * bound
+    k = 0
+    ub = np.inf
+    vv = vx * vx + vy * vy + vz * vz
+    for _ in range(128):
+        if k > 0:
+            if vv < 1e-24:
+                return -1.0  # the origin is on the simplex: the cores meet (the depth decides)
+            ub = min(ub, math.sqrt(vv))
+        ax, ay, az = _support(a, -vx, -vy, -vz, si, V, AP, AJ, HT, T)
+        bx, by, bz = _support(b, vx, vy, vz, si, V, AP, AJ, HT, T)
+        wx = ax - bx
+        wy = ay - by
+        wz = az - bz
+        vw = vx * wx + vy * wy + vz * wz
+        if vw > 0.0 and vw * vw >= bb * vv:
+            return vw / math.sqrt(vv)  # a separating plane at least ``bound`` away
+        if k > 0 and vv - vw <= 1e-10 * vv:
+            return ub  # converged: |v| − dist ≤ 1e-10 |v|
+        dup = False
+        for j in range(k):
+            ex = W[j, 0] - wx
+            ey = W[j, 1] - wy
+            ez = W[j, 2] - wz
+            if ex * ex + ey * ey + ez * ez <= 1e-26 + 1e-20 * vv:
+                dup = True
+        if dup:
+            return ub  # no new support point: v is the nearest point
+        W[k, 0] = wx
+        W[k, 1] = wy
+        W[k, 2] = wz
+        k = closest_on_simplex(W, k + 1, v)
+        if k == 4:
+            return -1.0
+        vx = v[0]
+        vy = v[1]
+        vz = v[2]
+        vv = vx * vx + vy * vy + vz * vz
+    return ub
+
+
 @inline_kernel
 def _centres(si, sf, T, Cw):
     """World bounding-sphere centres of the link-fixed shapes (world shapes keep theirs)."""

@@ -393,7 +393,8 @@ class CollisionWorld:
         d = np.empty(Q.shape[0])
         p = np.empty(Q.shape[0], np.int64)
         st = _k.distance_batch(Q, self.robot._fdata, self.robot._idata, self._si, self._sf,
-                               self._V, self._N, self._E, np.ascontiguousarray(pairs[prim]), d, p)
+                               self._V, self._N, self._E, *self._graph_csr,
+                               np.ascontiguousarray(pairs[prim]), d, p)
         if st:
             self._status(st, Q)
         p = np.where(p >= 0, prim[np.maximum(p, 0)] if len(prim) else -1, -1)
