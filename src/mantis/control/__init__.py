@@ -27,8 +27,11 @@ from .statespace import (StateSpace, TransferFunction, c2d, canonical_form, char
                          modal_form, observability_rank, obsv, poles, ss2tf, state_response)
 from .task_space import *  # noqa: F401,F403
 from .task_space import __all__ as _task_space
+from .velocity import __all__ as _velocity
+from .velocity import *  # noqa: F401,F403
 
 __all__ = (list(_error_dynamics) + list(_laws) + list(_closed_loop) + list(_task_space) +
+           list(_velocity) +
            ["LQRSolution", "acker", "dlqr", "lqr", "observer_gain", "place", "Estimate", "dlqe",
             "kalman_predict", "kalman_update", "linearize", "StateSpace", "TransferFunction",
             "c2d", "canonical_form", "charpoly", "controllability_rank", "ctrb",
