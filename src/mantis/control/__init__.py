@@ -28,10 +28,12 @@ from .statespace import (StateSpace, TransferFunction, c2d, canonical_form, char
 from .task_space import *  # noqa: F401,F403
 from .task_space import __all__ as _task_space
 from .velocity import __all__ as _velocity
+from .hierarchy import __all__ as _hierarchy
+from .hierarchy import *  # noqa: F401,F403
 from .velocity import *  # noqa: F401,F403
 
 __all__ = (list(_error_dynamics) + list(_laws) + list(_closed_loop) + list(_task_space) +
-           list(_velocity) +
+           list(_velocity) + list(_hierarchy) +
            ["LQRSolution", "acker", "dlqr", "lqr", "observer_gain", "place", "Estimate", "dlqe",
             "kalman_predict", "kalman_update", "linearize", "StateSpace", "TransferFunction",
             "c2d", "canonical_form", "charpoly", "controllability_rank", "ctrb",
