@@ -108,13 +108,14 @@ class PositionTask:
 
     def _check(self, model):
         _check_frame(model, self.frame)
+        return _matrix(self.kp, 3, "kp"), _matrix(self.kd, 3, "kd")
 
-    def _terms(self, model, t, q, qd, ref, frames):
+    def _terms(self, model, t, q, qd, ref, frames, K):
         f = frames(self.frame)
         xd, vd, ad = _desired(self.target, t, 3, "target")
         J = f.J[3:]
         e = xd - f.T[:3, 3]
-        acc = ad + _matrix(self.kd, 3, "kd") @ (vd - J @ qd) + _matrix(self.kp, 3, "kp") @ e
+        acc = ad + K[1] @ (vd - J @ qd) + K[0] @ e
         return J, f.Jdqd[3:], acc, e
 
 
@@ -140,6 +141,7 @@ class OrientationTask:
 
     def _check(self, model):
         _check_frame(model, self.frame)
+        return _matrix(self.kp, 3, "kp"), _matrix(self.kd, 3, "kd")
 
     def _desired(self, t):
         if isinstance(self.target, np.ndarray):
@@ -155,13 +157,13 @@ class OrientationTask:
             rest.append(np.zeros(3))
         return R, rest[0], rest[1]
 
-    def _terms(self, model, t, q, qd, ref, frames):
+    def _terms(self, model, t, q, qd, ref, frames, K):
         from ..spatial import log3
         f = frames(self.frame)
         Rd, wd, ad = self._desired(t)
         J = f.J[:3]
         e = log3(Rd @ f.T[:3, :3].T)
-        acc = ad + _matrix(self.kd, 3, "kd") @ (wd - J @ qd) + _matrix(self.kp, 3, "kp") @ e
+        acc = ad + K[1] @ (wd - J @ qd) + K[0] @ e
         return J, f.Jdqd[:3], acc, e
 
 
@@ -208,9 +210,9 @@ class PostureTask:
         n = model.nv
         if self.q_post is not None and self.q_post.shape != (n,):
             raise ShapeError("q_post", f"({n},)", self.q_post.shape)
-        _matrix(self.kp, n, "kp"), _matrix(self.kd, n, "kd")
+        return _matrix(self.kp, n, "kp"), _matrix(self.kd, n, "kd")
 
-    def _terms(self, model, t, q, qd, ref, frames):
+    def _terms(self, model, t, q, qd, ref, frames, K):
         n = model.nv
         if self.q_post is None:
             if ref is None:
@@ -223,7 +225,7 @@ class PostureTask:
         else:
             post = self.q_post
         e = post - q
-        acc = _matrix(self.kp, n, "kp") @ e - _matrix(self.kd, n, "kd") @ qd
+        acc = K[0] @ e - K[1] @ qd
         return np.eye(n), np.zeros(n), acc, e
 
 
@@ -257,7 +259,7 @@ class JointLimitTask:
         if self.margin.ndim == 1 and self.margin.shape != (n,):
             raise ShapeError("margin", f"a scalar or ({n},)", self.margin.shape)
 
-    def _terms(self, model, t, q, qd, ref, frames):
+    def _terms(self, model, t, q, qd, ref, frames, K):
         n = model.nv
         m = np.broadcast_to(self.margin, (n,))
         lo = q - np.asarray(model.lower, float)
@@ -330,8 +332,9 @@ class TaskHierarchy:
                 raise InvalidInputError(f"tasks[{i}] is a {type(task).__name__}, not a task "
                                         "(PositionTask, OrientationTask, PostureTask, "
                                         "JointLimitTask)")
-            task._check(self.model)
+        gains = tuple(task._check(self.model) for task in tasks)
         object.__setattr__(self, "tasks", tuple(tasks))
+        object.__setattr__(self, "_gains", gains)
         object.__setattr__(self, "gravity", _gravity(self.gravity))
 
     @property
@@ -361,8 +364,8 @@ class TaskHierarchy:
         N = np.eye(n)
         acc_tau = np.zeros(n)
         out = ([], [], [], [])
-        for i, task in enumerate(self.tasks):
-            J, Jdqd, acc, e = task._terms(r, t, q, qd, ref, frames)
+        for i, (task, K) in enumerate(zip(self.tasks, self._gains)):
+            J, Jdqd, acc, e = task._terms(r, t, q, qd, ref, frames, K)
             out[1].append(J)
             out[2].append(N.copy())
             out[3].append(e)

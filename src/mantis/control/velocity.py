@@ -65,6 +65,13 @@ def _spatial(f, name, *args):
         raise InvalidInputError(f"{name}: {e}") from None
 
 
+def _transform(X, name):
+    """InvalidInputError naming ``name`` unless X (..., 4, 4) is a homogeneous transform."""
+    from ..spatial import log6
+    _spatial(log6, name, X)
+    return X
+
+
 def desired_twist(X_d, X_d_next, dt):
     """V_d (..., 6): the constant body twist that carries X_d (..., 4, 4) to X_d,next in Δt,
     [V_d] = log(X_d⁻¹ X_d,next) / Δt (MR 13.5, ``FeedbackControl``; MR eq. 11.16's
@@ -78,8 +85,9 @@ def desired_twist(X_d, X_d_next, dt):
         raise ShapeError("X_d_next", f"leading axes broadcastable with {a.shape[:-2]}",
                          b.shape) from None
     a, b = np.broadcast_to(a, lead + (4, 4)), np.broadcast_to(b, lead + (4, 4))
-    Xi = _spatial(inv_transform, "X_d", a)
-    return _spatial(log6, "X_d_next", Xi @ b) / dt
+    _transform(a, "X_d")
+    _transform(b, "X_d_next")
+    return log6(inv_transform(a) @ b) / dt
 
 
 class TaskCommand(NamedTuple):
@@ -190,9 +198,9 @@ class TaskVelocity:
             if v.ndim < 1 or v.shape[-1] != 6:
                 raise ShapeError(name, "(..., 6)", v.shape)
             vecs.append(_finite(v, name))
-        Xi = _spatial(inv_transform, "X", X)
-        _spatial(inv_transform, "X_d", X_d)
-        T_err = Xi @ X_d
+        _transform(X, "X")
+        _transform(X_d, "X_d")
+        T_err = inv_transform(X) @ X_d
         X_e = log6(T_err)
         AdVd = np.einsum("...ij,...j->...i", adjoint(T_err), vecs[0])
         V = AdVd + np.einsum("ij,...j->...i", self._Kp, X_e) + \
@@ -233,8 +241,7 @@ class TaskVelocity:
         q = _finite(_vector(q, n, "q"), "q")
         X_d, V_d = _task_ref(ref)
         z = np.zeros(6) if eint is None else _finite(_vector(eint, 6, "eint"), "eint")
-        from ..spatial import inv_transform
-        _spatial(inv_transform, "ref X_d", X_d)
+        _transform(X_d, "ref X_d")
         return self._command(q, X_d, V_d, z)
 
     def __call__(self, t, q, ref, eint=None):
@@ -338,7 +345,7 @@ def _task_reference(reference, tj, dt, hold):
             out = reference(t)
             two = isinstance(out, (tuple, list)) and len(out) == 2
             X, V = _task_ref(out)
-            _spatial(inv_transform, "reference(t)", X)
+            _transform(X, "reference(t)")
             return X, (V if two else None)
 
         def at(j, t):
@@ -350,13 +357,14 @@ def _task_reference(reference, tj, dt, hold):
         return at, np.array([pose(t)[0] for t in tj])
     X = _poses(reference, "reference")
     if X.shape == (4, 4):
-        _spatial(inv_transform, "reference", X)
+        _transform(X, "reference")
         return (lambda j, t: (X, np.zeros(6))), np.broadcast_to(X, (N1, 4, 4))
     if X.shape != (N1, 4, 4):
         raise ShapeError("reference", f"(4, 4), ({N1}, 4, 4) or a callable t -> X_d", X.shape)
     V = np.zeros((N1, 6))
     if N1 > 1:
-        V[:-1] = _spatial(desired_twist, "reference", X[:-1], X[1:], dt)
+        _transform(X, "reference")
+        V[:-1] = desired_twist(X[:-1], X[1:], dt)
         V[-1] = V[-2]
     return (lambda j, t: (X[j], V[j])), X
 
@@ -495,34 +503,36 @@ def simulate_velocity_control(robot, q0, law, reference, t_final, *, dt=1e-3, su
     q, z = q0.copy(), np.zeros(nz)
     status, k = VelocityControlStatus.SUCCESS, N + 1
     exact = delay == 0 and not NZ.any()
-    for j in range(N + 1):
-        t = tj[j]
-        try:
-            u_cmd, e, smin = evaluate(t, j, Q[max(j - delay, 0)] + NZ[j], z)
-            UC[j] = u_cmd
-            SAT[j] = np.abs(u_cmd) > VL
-            U[j] = np.clip(u_cmd, -VL, VL)
-            if task:
-                SM[j] = smin
-                E[j] = e if exact else law._command(q, *ref_at(j, t), z).X_e
-            else:
-                E[j] = ref_at(j, t)[0] - q
-            if j == N:
+    with np.errstate(over="ignore", invalid="ignore"):   # a blow-up ends as DIVERGED
+        for j in range(N + 1):
+            t = tj[j]
+            try:
+                u_cmd, e, smin = evaluate(t, j, Q[max(j - delay, 0)] + NZ[j], z)
+                UC[j] = u_cmd
+                SAT[j] = np.abs(u_cmd) > VL
+                U[j] = np.clip(u_cmd, -VL, VL)
+                if task:
+                    SM[j] = smin
+                    E[j] = e if exact else law._command(q, *ref_at(j, t), z).X_e
+                else:
+                    E[j] = ref_at(j, t)[0] - q
+                if j == N:
+                    break
+                if hold:
+                    q = q + dt * U[j]
+                    z = z + dt * _freeze(e, SAT[j], task)
+                else:
+                    q, z = _integrate(rate, t, j, q, z, dt / substeps, substeps, method, NZ[j])
+                if not (np.isfinite(q).all() and np.isfinite(z).all()):
+                    status, k = VelocityControlStatus.DIVERGED, j + 1   # sample j is good
+                    break
+                Q[j + 1] = q
+            except _Stop as s:      # no command at step j: keep the samples before it
+                status, k = s.status, j
                 break
-            if hold:
-                q = q + dt * U[j]
-                z = z + dt * _freeze(e, SAT[j], task)
-            else:
-                q, z = _integrate(rate, t, j, q, z, dt / substeps, substeps, method, NZ[j])
-            if not (np.isfinite(q).all() and np.isfinite(z).all()):
-                raise _Stop(VelocityControlStatus.DIVERGED)
-            Q[j + 1] = q
-        except _Stop as s:
-            status, k = s.status, j
-            break
-        except SingularityError:
-            status, k = VelocityControlStatus.SINGULAR, j
-            break
+            except SingularityError:
+                status, k = VelocityControlStatus.SINGULAR, j
+                break
     k = max(k, 1)
     out = dict(t=tj[:k], q=Q[:k], u=U[:k], u_command=UC[:k], saturated=SAT[:k], status=status)
     if task:
