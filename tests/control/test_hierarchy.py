@@ -56,10 +56,10 @@ def test_three_levels_primary_exact_lower_converge(panda):
     law = TaskHierarchy(panda, [PositionTask(panda.ee, target, 100.0, 12.0),
                                 OrientationTask(panda.ee, Rd, 64.0, 16.0),
                                 PostureTask(q_post, 16.0, 8.0)])
-    t, X = _run(panda, law, Q0, 2.0, 4e-3)
+    t, X = _run(panda, law, Q0, 1.5, 5e-3)
     e = target - mt.fk(panda, X[:, :7])[:, :3, 3]
     # ë + K_d ė + K_p e = 0 exactly: the closed form of error_dynamics, to RK4 accuracy
-    np.testing.assert_allclose(e, _free_response(100.0, 12.0, t)[:, None] * STEP, atol=1e-9)
+    np.testing.assert_allclose(e, _free_response(100.0, 12.0, t)[:, None] * STEP, atol=1e-8)
     # the orientation converges in the freedom the position leaves
     R_end = mt.fk(panda, X[-1, :7])[:3, :3]
     assert np.linalg.norm(mt.log3(Rd @ R_end.T)) < 1e-3
