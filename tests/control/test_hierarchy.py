@@ -55,7 +55,7 @@ def test_three_levels_primary_exact_lower_converge(panda):
     q_post = Q0 + np.array([0.3, 0, -0.3, 0, 0.3, 0, 0.3])
     law = TaskHierarchy(panda, [PositionTask(panda.ee, target, 100.0, 12.0),
                                 OrientationTask(panda.ee, Rd, 64.0, 16.0),
-                                PostureTask(q_post, 16.0, 8.0)])
+                                PostureTask(q_post, 36.0, 12.0)])
     t, X = _run(panda, law, Q0, 1.5, 5e-3)
     e = target - mt.fk(panda, X[:, :7])[:, :3, 3]
     # ë + K_d ė + K_p e = 0 exactly: the closed form of error_dynamics, to RK4 accuracy
