@@ -169,3 +169,11 @@ from .control import (
     ErrorDynamics as ErrorDynamics, response_metrics as response_metrics,
     ResponseMetrics as ResponseMetrics, scaled_inertia as scaled_inertia,
     OperationalSpace as OperationalSpace, Impedance as Impedance)
+# mantis.control — velocity-input control (MR 11.3) and the torque-level task hierarchy (ETH 4.3)
+from .control import (
+    JointVelocity as JointVelocity, TaskSpaceVelocity as TaskSpaceVelocity,
+    desired_twist as desired_twist, simulate_velocity_control as simulate_velocity_control,
+    VelocityControlResult as VelocityControlResult,
+    VelocityControlStatus as VelocityControlStatus, TaskHierarchy as TaskHierarchy,
+    FramePosition as FramePosition, FrameOrientation as FrameOrientation,
+    JointPosture as JointPosture, JointLimits as JointLimits, HierarchyTerms as HierarchyTerms)

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import mantis as mt
-from mantis.control import (JointLimitTask, OrientationTask, PositionTask, PostureTask,
+from mantis.control import (JointLimits, FrameOrientation, FramePosition, JointPosture,
                             TaskHierarchy, error_dynamics)
 from mantis.errors import InvalidInputError, ShapeError, SingularityError
 
@@ -53,9 +53,9 @@ def test_three_levels_primary_exact_lower_converge(panda):
     target = T0[:3, 3] + STEP
     Rd = mt.exp3([0.15, -0.1, 0.05]) @ T0[:3, :3]
     q_post = Q0 + np.array([0.3, 0, -0.3, 0, 0.3, 0, 0.3])
-    law = TaskHierarchy(panda, [PositionTask(panda.ee, target, 100.0, 12.0),
-                                OrientationTask(panda.ee, Rd, 64.0, 16.0),
-                                PostureTask(q_post, 36.0, 12.0)])
+    law = TaskHierarchy(panda, [FramePosition(panda.ee, target, 100.0, 12.0),
+                                FrameOrientation(panda.ee, Rd, 64.0, 16.0),
+                                JointPosture(q_post, 36.0, 12.0)])
     t, X = _run(panda, law, Q0, 1.5, 5e-3)
     e = target - mt.fk(panda, X[:, :7])[:, :3, 3]
     # ë + K_d ė + K_p e = 0 exactly: the closed form of error_dynamics, to RK4 accuracy
@@ -73,9 +73,9 @@ def test_three_levels_primary_exact_lower_converge(panda):
 def test_lower_tasks_make_no_higher_task_acceleration(panda):
     rng = np.random.default_rng(4)
     target = mt.fk(panda, Q0)[:3, 3] + STEP
-    law = TaskHierarchy(panda, [PositionTask(panda.ee, target, 50.0, 10.0),
-                                OrientationTask("panda_link6", np.eye(3), 30.0, 8.0),
-                                PostureTask(np.zeros(7), 10.0, 5.0)])
+    law = TaskHierarchy(panda, [FramePosition(panda.ee, target, 50.0, 10.0),
+                                FrameOrientation("panda_link6", np.eye(3), 30.0, 8.0),
+                                JointPosture(np.zeros(7), 10.0, 5.0)])
     for _ in range(3):
         q = Q0 + 0.2 * rng.standard_normal(7)
         qd = rng.standard_normal(7)
@@ -106,13 +106,13 @@ def test_joint_limit_task_keeps_joints_inside(panda):
     q_post = Q0.copy()
     q_post[6] = 3.6
     upper = panda.upper[6]
-    plain = TaskHierarchy(panda, [PositionTask(panda.ee, target, 100.0, 20.0),
-                                  PostureTask(q_post, 25.0, 10.0)])
+    plain = TaskHierarchy(panda, [FramePosition(panda.ee, target, 100.0, 20.0),
+                                  JointPosture(q_post, 25.0, 10.0)])
     _, X = _run(panda, plain, Q0, 1.5, 5e-3)
     assert X[:, 6].max() > upper + 0.3           # a plain posture task crosses the limit
-    guarded = TaskHierarchy(panda, [PositionTask(panda.ee, target, 100.0, 20.0),
-                                    JointLimitTask(0.3, 400.0),
-                                    PostureTask(q_post, 25.0, 10.0)])
+    guarded = TaskHierarchy(panda, [FramePosition(panda.ee, target, 100.0, 20.0),
+                                    JointLimits(0.3, 400.0),
+                                    JointPosture(q_post, 25.0, 10.0)])
     _, X = _run(panda, guarded, Q0, 1.5, 5e-3)
     assert X[:, 6].max() < upper
     assert ((X[:, :7] >= panda.lower) & (X[:, :7] <= panda.upper)).all()
@@ -122,8 +122,8 @@ def test_joint_limit_task_keeps_joints_inside(panda):
 
 def test_runs_in_simulate_control_with_the_loop_posture(panda):
     target = mt.fk(panda, Q0)[:3, 3] + STEP
-    law = TaskHierarchy(panda, [PositionTask(panda.ee, target, 100.0, 20.0),
-                                PostureTask(None, 10.0, 5.0)])
+    law = TaskHierarchy(panda, [FramePosition(panda.ee, target, 100.0, 20.0),
+                                JointPosture(None, 10.0, 5.0)])
     res = mt.simulate_control(panda, Q0, np.zeros(7), law, Q0, 0.3, dt=2e-3, saturate=False)
     assert res.success and not res.compiled
     e = target - mt.fk(panda, res.q)[:, :3, 3]
@@ -134,37 +134,37 @@ def test_runs_in_simulate_control_with_the_loop_posture(panda):
 
 def test_singular_tasks_raise(panda):
     # the origin of panda_link1 lies on joint 1's axis: no joint moves it (J = 0)
-    law = TaskHierarchy(panda, [PositionTask("panda_link1", np.zeros(3), 1.0, 1.0)])
+    law = TaskHierarchy(panda, [FramePosition("panda_link1", np.zeros(3), 1.0, 1.0)])
     with pytest.raises(SingularityError, match="panda_link1"):
         law(0.0, Q0, np.zeros(7))
-    law = TaskHierarchy(panda, [PositionTask(panda.ee, np.zeros(3), 1.0, 1.0),
-                                OrientationTask("panda_link0", np.eye(3), 1.0, 1.0)])
+    law = TaskHierarchy(panda, [FramePosition(panda.ee, np.zeros(3), 1.0, 1.0),
+                                FrameOrientation("panda_link0", np.eye(3), 1.0, 1.0)])
     with pytest.raises(SingularityError, match="panda_link0"):
         law(0.0, Q0, np.zeros(7))
 
 
 def test_bad_input(panda):
     with pytest.raises(InvalidInputError, match="kp"):
-        PositionTask(panda.ee, np.zeros(3), -1.0, 1.0)
+        FramePosition(panda.ee, np.zeros(3), -1.0, 1.0)
     with pytest.raises(InvalidInputError, match="kd"):
-        OrientationTask(panda.ee, np.eye(3), 1.0, np.diag([1.0, -1.0, 1.0]))
+        FrameOrientation(panda.ee, np.eye(3), 1.0, np.diag([1.0, -1.0, 1.0]))
     with pytest.raises(ShapeError, match="target"):
-        PositionTask(panda.ee, np.zeros(4), 1.0, 1.0)
+        FramePosition(panda.ee, np.zeros(4), 1.0, 1.0)
     with pytest.raises(InvalidInputError, match="target"):
-        OrientationTask(panda.ee, 2 * np.eye(3), 1.0, 1.0)
+        FrameOrientation(panda.ee, 2 * np.eye(3), 1.0, 1.0)
     with pytest.raises(ShapeError, match="q_post"):
-        TaskHierarchy(panda, [PostureTask(np.zeros(3), 1.0, 1.0)])
+        TaskHierarchy(panda, [JointPosture(np.zeros(3), 1.0, 1.0)])
     with pytest.raises(InvalidInputError, match="frame"):
-        TaskHierarchy(panda, [PositionTask("nope", np.zeros(3), 1.0, 1.0)])
+        TaskHierarchy(panda, [FramePosition("nope", np.zeros(3), 1.0, 1.0)])
     with pytest.raises(InvalidInputError, match="tasks"):
         TaskHierarchy(panda, [])
     with pytest.raises(InvalidInputError, match="tasks"):
         TaskHierarchy(panda, [np.eye(3)])
     with pytest.raises(InvalidInputError, match="margin"):
-        JointLimitTask(-0.1, 1.0)
+        JointLimits(-0.1, 1.0)
     with pytest.raises(InvalidInputError, match="gain"):
-        JointLimitTask(0.1, 0.0)
-    law = TaskHierarchy(panda, [PositionTask(panda.ee, np.zeros(3), 1.0, 1.0)])
+        JointLimits(0.1, 0.0)
+    law = TaskHierarchy(panda, [FramePosition(panda.ee, np.zeros(3), 1.0, 1.0)])
     with pytest.raises(InvalidInputError, match="q"):
         law(0.0, np.full(7, np.nan), np.zeros(7))
     with pytest.raises(ShapeError, match="qd"):

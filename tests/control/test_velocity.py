@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import mantis as mt
-from mantis.control import (JointVelocity, TaskVelocity, VelocityControlStatus, desired_twist,
+from mantis.control import (JointVelocity, TaskSpaceVelocity, VelocityControlStatus, desired_twist,
                             error_dynamics, response_metrics, simulate_velocity_control)
 from mantis.errors import InvalidInputError, ShapeError, SingularityError
 
@@ -42,8 +42,8 @@ def test_mr_feedback_control_numbers(panda):
     Xe_mr = mr.se3ToVec(mr.MatrixLog6(mr.TransInv(X) @ XD))
     AdVd_mr = mr.Adjoint(mr.TransInv(X) @ XD) @ Vd_mr
     np.testing.assert_allclose(Vd, Vd_mr, atol=1e-10)
-    V0, Xe = TaskVelocity(panda, 0.0).twist(X, XD, Vd)
-    V1, _ = TaskVelocity(panda, 1.0).twist(X, XD, Vd)
+    V0, Xe = TaskSpaceVelocity(panda, 0.0).twist(X, XD, Vd)
+    V1, _ = TaskSpaceVelocity(panda, 1.0).twist(X, XD, Vd)
     np.testing.assert_allclose(V0, AdVd_mr, atol=1e-10)
     np.testing.assert_allclose(Xe, Xe_mr, atol=1e-10)
     np.testing.assert_allclose(V1, AdVd_mr + Xe_mr, atol=1e-10)
@@ -53,7 +53,7 @@ def test_mr_feedback_control_numbers(panda):
     np.testing.assert_allclose(Xe, [0, 0.171, 0, 0.080, 0, 0.107], atol=1e-3)
     np.testing.assert_allclose(V1, [0, 0.171, 0, 21.488, 0, 6.562], atol=3e-3)
     # batched: a stack of poses gives the stack of results
-    Vb, Xeb = TaskVelocity(panda, 1.0).twist(np.stack([X, XD]), XD, Vd)
+    Vb, Xeb = TaskSpaceVelocity(panda, 1.0).twist(np.stack([X, XD]), XD, Vd)
     np.testing.assert_allclose(Vb[0], V1, atol=1e-12)
     np.testing.assert_allclose(Xeb[1], 0, atol=1e-12)
 
@@ -62,7 +62,7 @@ def test_mr_feedback_control_numbers(panda):
 def test_task_error_decays_on_the_geodesic(name, q0, kp, request):
     robot = request.getfixturevalue(name)
     Xd = mt.fk(robot, q0 + 0.12)
-    res = simulate_velocity_control(robot, q0, TaskVelocity(robot, kp), Xd, 1.0, dt=1e-2,
+    res = simulate_velocity_control(robot, q0, TaskSpaceVelocity(robot, kp), Xd, 1.0, dt=1e-2,
                                     hold=False, velocity_limit=np.inf)
     assert res.success
     # X_e(t) = e^{−K_p t} X_e(0) exactly (MR 11.3.2); X_e recomputed here with mr as oracle
@@ -128,7 +128,7 @@ def test_feedforward_only_tracks_exactly(panda):
         q, qd, _ = traj.sample(t)
         return mt.fk(panda, q), mt.jacobian(panda, q, ref="body") @ qd
 
-    res = simulate_velocity_control(panda, PANDA_Q, TaskVelocity(panda, 0.0), pose, 1.0,
+    res = simulate_velocity_control(panda, PANDA_Q, TaskSpaceVelocity(panda, 0.0), pose, 1.0,
                                     dt=1e-2, hold=False)
     assert res.success and np.abs(res.X_e).max() < 1e-7
 
@@ -164,10 +164,10 @@ def test_honest_failures(panda, ur5):
     qs[4] = 0.0
     Xd = mt.fk(ur5, UR5_Q)
     with pytest.raises(SingularityError):
-        TaskVelocity(ur5, 1.0)(0.0, qs, Xd)
-    res = simulate_velocity_control(ur5, qs, TaskVelocity(ur5, 1.0), Xd, 0.1, dt=1e-2)
+        TaskSpaceVelocity(ur5, 1.0)(0.0, qs, Xd)
+    res = simulate_velocity_control(ur5, qs, TaskSpaceVelocity(ur5, 1.0), Xd, 0.1, dt=1e-2)
     assert res.status is VelocityControlStatus.SINGULAR and not res.success
-    res = simulate_velocity_control(ur5, qs, TaskVelocity(ur5, 1.0, damping=0.05), Xd, 0.1,
+    res = simulate_velocity_control(ur5, qs, TaskSpaceVelocity(ur5, 1.0, damping=0.05), Xd, 0.1,
                                     dt=1e-2)
     assert res.success and np.isfinite(res.u).all()
 
@@ -176,15 +176,15 @@ def test_bad_input(panda):
     with pytest.raises(InvalidInputError, match="kp"):
         JointVelocity(np.diag([1.0, -1.0]))
     with pytest.raises(InvalidInputError, match="ki"):
-        TaskVelocity(panda, 1.0, -0.5)
+        TaskSpaceVelocity(panda, 1.0, -0.5)
     with pytest.raises(InvalidInputError, match="kp"):
-        TaskVelocity(panda, np.eye(6) + np.eye(6, k=1))
+        TaskSpaceVelocity(panda, np.eye(6) + np.eye(6, k=1))
     with pytest.raises(ShapeError, match="kp"):
-        TaskVelocity(panda, np.ones(5))
+        TaskSpaceVelocity(panda, np.ones(5))
     with pytest.raises(ShapeError, match="kp"):
         JointVelocity(np.ones(3))(0.0, PANDA_Q, PANDA_Q)
     with pytest.raises(InvalidInputError, match="frame"):
-        TaskVelocity(panda, 1.0, frame="nope")
+        TaskSpaceVelocity(panda, 1.0, frame="nope")
     with pytest.raises(ShapeError, match="q0"):
         simulate_velocity_control(panda, np.zeros(3), JointVelocity(1.0), PANDA_Q, 1.0)
     with pytest.raises(InvalidInputError, match="q0"):
@@ -192,9 +192,9 @@ def test_bad_input(panda):
     with pytest.raises(ShapeError, match="reference"):
         simulate_velocity_control(panda, PANDA_Q, JointVelocity(1.0), np.zeros(3), 1.0)
     with pytest.raises(ShapeError, match="reference"):
-        simulate_velocity_control(panda, PANDA_Q, TaskVelocity(panda, 1.0), np.eye(3), 1.0)
+        simulate_velocity_control(panda, PANDA_Q, TaskSpaceVelocity(panda, 1.0), np.eye(3), 1.0)
     with pytest.raises(InvalidInputError, match="reference"):
-        simulate_velocity_control(panda, PANDA_Q, TaskVelocity(panda, 1.0), 2 * np.eye(4), 1.0)
+        simulate_velocity_control(panda, PANDA_Q, TaskSpaceVelocity(panda, 1.0), 2 * np.eye(4), 1.0)
     with pytest.raises(InvalidInputError, match="delay"):
         simulate_velocity_control(panda, PANDA_Q, JointVelocity(1.0), PANDA_Q, 1.0, delay=1,
                                   hold=False)

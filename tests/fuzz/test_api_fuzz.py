@@ -129,6 +129,11 @@ TEMPLATES = {
     "scaled_inertia": lambda c: ([c["ur5"], 1.1], {}),
     "task_space_inertia": lambda c: ([c["ur5"], np.full(6, .2)], {}),
     "friction_torque": lambda c: ([c["qd"]], {"viscous": 0.1}),
+    # control: velocity-input control (MR 11.3)
+    "simulate_velocity_control": lambda c: ([c["r2"], c["q"], mt.JointVelocity(2.0, 0.5),
+                                             c["q"] + 0.1, 0.05], {"dt": 1e-2, "noise": 1e-3,
+                                                                   "seed": 0}),
+    "desired_twist": lambda c: ([T, np.eye(4), 0.1], {}),
     # trajectories
     "joint_trajectory": lambda c: ([[0, 0], [1, 1], 2.0], {}),
     "quintic_trajectory": lambda c: ([[0, 0], [1, 1], 2.0], {}),

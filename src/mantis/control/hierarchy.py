@@ -15,11 +15,13 @@ an exact model, J_1 q̈ = ẍ*_1 − J̇_1 q̇: the primary error obeys ë + K_d
 A lower task that conflicts with the tasks above is met in the least-squares sense in what
 freedom remains.
 
-Tasks: :class:`PositionTask` (a frame's origin, world axes), :class:`OrientationTask` (a
-frame's rotation, error log(R_d Rᵀ) in world axes), :class:`PostureTask` (joint positions)
-and :class:`JointLimitTask` (a repulsive task on the joints within ``margin`` of a limit).
+Tasks: :class:`FramePosition` (a frame's origin, world axes), :class:`FrameOrientation` (a
+frame's rotation, error log(R_d Rᵀ) in world axes), :class:`JointPosture` (joint positions)
+and :class:`JointLimits` (a repulsive task on the joints within ``margin`` of a limit).
 :class:`TaskHierarchy` is a law ``law(t, q, qd, ref)`` → τ (nv,) that
-:func:`~mantis.control.simulate_control` runs in its interpreted loop.
+:func:`~mantis.control.simulate_control` runs in its interpreted loop. (The velocity-level IK
+tasks of :mod:`mantis.kinematics.inverse`, ``PositionTask`` … ``PostureTask``, are another
+thing: a task velocity for a kinematic solve; these carry K_p, K_d and a reference acceleration.)
 """
 from __future__ import annotations
 
@@ -35,7 +37,7 @@ from ..errors import InvalidInputError, ShapeError, SingularityError
 from ..model.robot import Robot as _Robot
 from .laws import _definite, _fixed_base, _gain, _gravity, _matrix, _vector
 
-__all__ = ["TaskHierarchy", "PositionTask", "OrientationTask", "PostureTask", "JointLimitTask",
+__all__ = ["TaskHierarchy", "FramePosition", "FrameOrientation", "JointPosture", "JointLimits",
            "HierarchyTerms"]
 
 #: relative eigenvalue cut-off of J M⁻¹ Jᵀ: below it a task direction counts as lost
@@ -82,7 +84,7 @@ def _check_frame(model, frame):
 
 
 @dataclass(frozen=True, eq=False)
-class PositionTask:
+class FramePosition:
     """The world position of ``frame``'s origin (ETH 4.3): J = rows v of the hybrid Jacobian.
 
     target : (3,), an object with ``sample(t) -> (x, ẋ, ẍ)`` or a callable t -> x or
@@ -120,7 +122,7 @@ class PositionTask:
 
 
 @dataclass(frozen=True, eq=False)
-class OrientationTask:
+class FrameOrientation:
     """The rotation of ``frame`` (ETH 4.3; MR 11.4.4): J = rows ω of the hybrid Jacobian,
     error e = log3(R_d Rᵀ) (3,) in world axes, ω̇* = ω̇_d + K_d (ω_d − ω) + K_p e.
 
@@ -183,7 +185,7 @@ def _rotation(R, name):
 
 
 @dataclass(frozen=True, eq=False)
-class PostureTask:
+class JointPosture:
     """Joint positions (ETH 4.3, the null-space posture): J = 1 (nv, nv),
     q̈* = K_p (q_post − q) − K_d q̇.
 
@@ -216,7 +218,7 @@ class PostureTask:
         n = model.nv
         if self.q_post is None:
             if ref is None:
-                raise InvalidInputError("PostureTask(q_post=None) takes the posture from ref; "
+                raise InvalidInputError("JointPosture(q_post=None) takes the posture from ref; "
                                         "call the law with ref = q_post (nv,)")
             post = ref[0] if isinstance(ref, (tuple, list)) else ref
             post = _vector(post, n, "ref")
@@ -230,7 +232,7 @@ class PostureTask:
 
 
 @dataclass(frozen=True, eq=False)
-class JointLimitTask:
+class JointLimits:
     """A repulsive task on every joint closer than ``margin`` to a position limit (ETH 4.3):
     for d the distance to the limit, q̈*_i = ± gain (margin − d) − damping q̇_i, pushing away
     (J = the rows of 1 of the active joints; no row while all joints are clear).
@@ -270,7 +272,7 @@ class JointLimitTask:
         return np.eye(n)[active], np.zeros(active.size), acc, push[active]
 
 
-_TASKS = (PositionTask, OrientationTask, PostureTask, JointLimitTask)
+_TASKS = (FramePosition, FrameOrientation, JointPosture, JointLimits)
 
 
 class HierarchyTerms(NamedTuple):
@@ -308,8 +310,8 @@ class TaskHierarchy:
     null spaces; the first task is met exactly, each lower one in the freedom left to it.
 
     model : fixed-base Robot (M, h of the controller; may differ from the plant); tasks : a
-    sequence of :class:`PositionTask`, :class:`OrientationTask`, :class:`PostureTask`,
-    :class:`JointLimitTask`, highest priority first; gravity : (3,) or None. Called as
+    sequence of :class:`FramePosition`, :class:`FrameOrientation`, :class:`JointPosture`,
+    :class:`JointLimits`, highest priority first; gravity : (3,) or None. Called as
     ``law(t, q, qd, ref=None)`` → τ (nv,); :meth:`terms` gives the parts. A task whose own
     Jacobian loses rank raises SingularityError.
     """
@@ -326,12 +328,12 @@ class TaskHierarchy:
             tasks = (tasks,)
         if not isinstance(tasks, (tuple, list)) or not tasks:
             raise InvalidInputError("tasks must be a non-empty sequence of task objects "
-                                    "(PositionTask, OrientationTask, PostureTask, JointLimitTask)")
+                                    "(FramePosition, FrameOrientation, JointPosture, JointLimits)")
         for i, task in enumerate(tasks):
             if not isinstance(task, _TASKS):
                 raise InvalidInputError(f"tasks[{i}] is a {type(task).__name__}, not a task "
-                                        "(PositionTask, OrientationTask, PostureTask, "
-                                        "JointLimitTask)")
+                                        "(FramePosition, FrameOrientation, JointPosture, "
+                                        "JointLimits)")
         gains = tuple(task._check(self.model) for task in tasks)
         object.__setattr__(self, "tasks", tuple(tasks))
         object.__setattr__(self, "_gains", gains)
@@ -343,7 +345,7 @@ class TaskHierarchy:
 
     def terms(self, t, q, qd, ref=None) -> HierarchyTerms:
         """:class:`HierarchyTerms` at time t, measured q, q̇ (nv,) and ``ref`` (the posture of
-        a ``PostureTask(None, ...)``)."""
+        a ``JointPosture(None, ...)``)."""
         from ..dynamics import mass_matrix, nonlinear_effects
         r, n = self.model, self.model.nv
         q, qd = _vector(q, n, "q"), _vector(qd, n, "qd")
@@ -374,7 +376,7 @@ class TaskHierarchy:
                 continue
             label = f"tasks[{i}] ({type(task).__name__}" + \
                 (f" of {task.frame!r})" if hasattr(task, "frame") else ")")
-            if i > 0 and isinstance(task, (PositionTask, OrientationTask)):
+            if i > 0 and isinstance(task, (FramePosition, FrameOrientation)):
                 _inverse(J @ Minv @ J.T, label, True)     # the task itself must be regular
             Jt = J @ N
             Lam = _inverse(Jt @ Minv @ Jt.T, label, i == 0)
@@ -385,5 +387,5 @@ class TaskHierarchy:
         return HierarchyTerms(acc_tau + h, *out, M, h)
 
     def __call__(self, t, q, qd, ref=None, eint=None):
-        """τ (nv,) at measured q, q̇ (nv,) (``ref``: the posture of a PostureTask(None, ...))."""
+        """τ (nv,) at measured q, q̇ (nv,) (``ref``: the posture of a JointPosture(None, ...))."""
         return self.terms(t, q, qd, ref).tau

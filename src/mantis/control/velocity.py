@@ -4,7 +4,7 @@ velocity commands, in joint space and in task space, and its kinematic closed lo
 * :class:`JointVelocity` — θ̇ = θ̇_d + K_p θ_e + K_i ∫θ_e, θ_e = θ_d − θ (MR eqs. 11.11–11.13);
   with K_i = 0 the error obeys θ̇_e + K_p θ_e = 0 (time constant 1/K_p), with K_i it obeys
   θ̈_e + K_p θ̇_e + K_i θ_e = 0 (MR 11.3.1.2).
-* :class:`TaskVelocity` — V_b = [Ad_{X⁻¹X_d}] V_d + K_p X_e + K_i ∫X_e, [X_e] = log(X⁻¹X_d)
+* :class:`TaskSpaceVelocity` — V_b = [Ad_{X⁻¹X_d}] V_d + K_p X_e + K_i ∫X_e, [X_e] = log(X⁻¹X_d)
   (MR eq. 11.16, MR 13.5's ``FeedbackControl``), then θ̇ = J_b† V_b. For a constant X_d,
   K_i = 0 and a scalar K_p, X_e(t) = e^{−K_p t} X_e(0): the frame moves along the geodesic
   (MR 11.3.2). :func:`desired_twist` gives V_d from (X_d, X_d,next, Δt).
@@ -12,8 +12,9 @@ velocity commands, in joint space and in task space, and its kinematic closed lo
   Python callable), with velocity saturation, seeded measurement noise and a delay.
 
 Name mapping to MR's code: ``FeedbackControl(X, Xd, Xd_next, Kp, Ki, dt)`` =
-``TaskVelocity(model, Kp, Ki).twist(X, Xd, desired_twist(Xd, Xd_next, dt), eint=eint + X_e dt)``
-(MR's integral term is K_i (eint + X_e Δt)).
+``TaskSpaceVelocity(model, Kp, Ki).twist(X, Xd, desired_twist(Xd, Xd_next, dt),
+eint=eint + X_e dt)`` (MR's integral term is K_i (eint + X_e Δt)). The task-space law is named
+apart from :class:`mantis.kinematics.inverse.TaskVelocity` (a multi-task IK result).
 """
 from __future__ import annotations
 
@@ -30,7 +31,7 @@ from ..errors import InvalidInputError, MantisError, ShapeError, SingularityErro
 from ..model.robot import Robot as _Robot, not_robot as _not_robot
 from .laws import _definite, _fixed_base, _gain, _matrix, _vector
 
-__all__ = ["JointVelocity", "TaskVelocity", "desired_twist", "simulate_velocity_control",
+__all__ = ["JointVelocity", "TaskSpaceVelocity", "desired_twist", "simulate_velocity_control",
            "VelocityControlResult", "VelocityControlStatus"]
 
 #: an undamped J_b† needs σ_min > RTOL σ_max (otherwise SingularityError)
@@ -91,7 +92,7 @@ def desired_twist(X_d, X_d_next, dt):
 
 
 class TaskCommand(NamedTuple):
-    """What :meth:`TaskVelocity.command` computes: joint velocities qd (nv,), the commanded
+    """What :meth:`TaskSpaceVelocity.command` computes: joint velocities qd (nv,), the commanded
     body twist V_b (6,), the error X_e (6,) and σ_min, the smallest singular value of J_b."""
 
     qd: np.ndarray
@@ -145,7 +146,7 @@ def _joint_ref(ref, n):
 
 
 @dataclass(frozen=True, eq=False)
-class TaskVelocity:
+class TaskSpaceVelocity:
     """Task-space velocity control (MR 11.3.2, eq. 11.16; MR 13.5 ``FeedbackControl``):
     V_b = [Ad_{X⁻¹X_d}] V_d + K_p X_e + K_i ∫X_e, [X_e] = log(X⁻¹X_d), θ̇ = J_b† V_b.
 
@@ -166,7 +167,7 @@ class TaskVelocity:
     def __post_init__(self):
         if not isinstance(self.model, _Robot):
             _not_robot(self.model)
-        _fixed_base(self.model, "TaskVelocity")
+        _fixed_base(self.model, "TaskSpaceVelocity")
         object.__setattr__(self, "kp", _psd(self.kp, "kp", 6))
         object.__setattr__(self, "ki", _psd(self.ki, "ki", 6))
         object.__setattr__(self, "damping", positive(self.damping, "damping", zero=True))
@@ -277,7 +278,7 @@ class VelocityControlResult(Result):
 
     t (N+1,); q (N+1, nv) the true configuration; u (N+1, nv) the applied (saturated) joint
     velocity held over step j, u_command the law's; saturated (N+1, nv) bool; for a joint law
-    q_ref and error = q_ref − q (N+1, nv) (X_d, X_e None); for :class:`TaskVelocity` X_d
+    q_ref and error = q_ref − q (N+1, nv) (X_d, X_e None); for :class:`TaskSpaceVelocity` X_d
     (N+1, 4, 4), X_e (N+1, 6) and sigma_min (N+1,) of J_b (q_ref, error None); status
     :class:`VelocityControlStatus`.
     """
@@ -386,11 +387,11 @@ def simulate_velocity_control(robot, q0, law, reference, t_final, *, dt=1e-3, su
     Parameters
     ----------
     robot : fixed-base Robot. q0 : (nv,) finite.
-    law : :class:`JointVelocity`, :class:`TaskVelocity` or a callable ``law(t, q, ref) ->
+    law : :class:`JointVelocity`, :class:`TaskSpaceVelocity` or a callable ``law(t, q, ref) ->
         u (nv,)`` with ref = (θ_d, θ̇_d) (nv,) each.
     reference : joint laws: a trajectory (``sample(t) -> (q, qd, ...)``), a callable
         t -> θ_d or (θ_d, θ̇_d), a (nv,) setpoint or (N+1, nv) samples, or a tuple
-        (θ_d, θ̇_d) of those; :class:`TaskVelocity`: a callable t -> X_d (4, 4) or (X_d, V_d),
+        (θ_d, θ̇_d) of those; :class:`TaskSpaceVelocity`: a callable t -> X_d (4, 4) or (X_d, V_d),
         an (N+1, 4, 4) array (V_d from consecutive samples, :func:`desired_twist`) or a
         constant (4, 4).
     t_final : > 0; N = ceil(t_final / dt − 1e-9). dt : control period > 0.
@@ -423,12 +424,12 @@ def simulate_velocity_control(robot, q0, law, reference, t_final, *, dt=1e-3, su
     if delay and not hold:
         raise InvalidInputError("delay needs hold=True (a delayed continuous-time law is not "
                                 "defined at the integrator stages)")
-    task = isinstance(law, TaskVelocity)
+    task = isinstance(law, TaskSpaceVelocity)
     if task:
         if law.model.nv != n:
             raise ShapeError("law.model", f"a robot with nv = {n}", (law.model.nv,))
     elif not isinstance(law, JointVelocity) and not callable(law):
-        raise InvalidInputError("law must be JointVelocity, TaskVelocity or a callable "
+        raise InvalidInputError("law must be JointVelocity, TaskSpaceVelocity or a callable "
                                 "law(t, q, ref) -> u (nv,)")
     if velocity_limit is None:
         VL = np.array(robot.velocity_limit, dtype=float)
