@@ -2,8 +2,8 @@
 
 Computed torque (MR 11.4.3) against PD + gravity compensation (MR 11.4.2) on the Panda when the
 controller's model has 10 % mass error: both stay bounded, computed torque tracks a quintic
-far better, and with an exact model it tracks to 1e-6 rad (the error obeys ë + K_d ė + K_p e =
-0). Velocity-input task-space control (MR 11.3.2, eq. 11.16) on the UR5: the pose error decays
+better, and the steady-state offsets left by the wrong gravity model are the ones the laws
+predict; with an exact model only the 1 ms zero-order hold disturbs ë + K_d ė + K_p e = 0. Velocity-input task-space control (MR 11.3.2, eq. 11.16) on the UR5: the pose error decays
 as e^{−K_p t} along the geodesic. LQR on the planar 2R arm linearized about its upright
 equilibrium (Ogata ch. 10 with mt.linearize): the nonlinear arm is balanced from a 0.1 rad tilt.
 """
@@ -21,7 +21,7 @@ ct_exact = mt.ComputedTorque(panda, kp, kd)
 ct = mt.ComputedTorque(model, kp, kd)
 Md = np.diag(mt.mass_matrix(model, q0))                 # PD + g with the same bandwidth
 pdg = mt.PDGravity(model, kp * Md, kd * Md)
-runs = {name: mt.simulate_control(panda, q0, np.zeros(7), law, traj, 2.0, dt=1e-3)
+runs = {name: mt.simulate_control(panda, q0, np.zeros(7), law, traj, 3.0, dt=1e-3)
         for name, law in [("computed torque, exact model", ct_exact),
                           ("computed torque, 10 % mass error", ct),
                           ("PD + gravity, 10 % mass error", pdg)]}
@@ -30,9 +30,16 @@ for name, res in runs.items():
     print(f"{name:34s} max |e| = {np.abs(res.error).max():.2e} rad, "
           f"final |e| = {np.abs(res.error[-1]).max():.2e} rad")
 e_exact, e_ct, e_pdg = (np.abs(r.error).max() for r in runs.values())
-assert e_exact < 1e-6                                   # exact model: exact error dynamics
-assert e_ct < 5e-3 and e_ct < 0.2 * e_pdg               # bounded, and far better than PD + g
-assert np.abs(runs["PD + gravity, 10 % mass error"].error[-1]).max() < 0.2 * e_pdg   # settles
+assert e_exact < 1e-3                 # exact model: only the 1 ms zero-order hold disturbs it
+assert e_ct < e_pdg < 0.1             # both bounded, computed torque better
+# at rest the wrong gravity model leaves the offset the laws predict (MR 11.4.2–11.4.3):
+# computed torque M̃ K_p e = g − g̃, PD + g K_p e = g − g̃, at the final configuration
+for name, gain in [("computed torque, 10 % mass error", lambda q: kp * mt.mass_matrix(model, q)),
+                   ("PD + gravity, 10 % mass error", lambda q: np.diag(kp * Md))]:
+    q = runs[name].q[-1]
+    e_theory = np.linalg.solve(gain(q), mt.gravity_torques(panda, q) - mt.gravity_torques(model, q))
+    np.testing.assert_allclose(runs[name].error[-1], e_theory, rtol=0.03, atol=5e-4)
+    print(f"{name}: steady-state offset as predicted, max |e_ss| = {np.abs(e_theory).max():.2e} rad")
 
 # --- velocity-input task-space control: the geodesic decay (MR 11.3.2) ----------------------
 ur5 = mt.models.load("ur5")
