@@ -19,6 +19,8 @@ from .design import LQRSolution, acker, dlqr, lqr, observer_gain, place
 from .error_dynamics import *  # noqa: F401,F403
 from .error_dynamics import __all__ as _error_dynamics
 from .estimation import Estimate, dlqe, kalman_predict, kalman_update
+from .hierarchy import *  # noqa: F401,F403
+from .hierarchy import __all__ as _hierarchy
 from .laws import *  # noqa: F401,F403
 from .laws import __all__ as _laws
 from .linearize import linearize
@@ -27,10 +29,8 @@ from .statespace import (StateSpace, TransferFunction, c2d, canonical_form, char
                          modal_form, observability_rank, obsv, poles, ss2tf, state_response)
 from .task_space import *  # noqa: F401,F403
 from .task_space import __all__ as _task_space
-from .velocity import __all__ as _velocity
-from .hierarchy import __all__ as _hierarchy
-from .hierarchy import *  # noqa: F401,F403
 from .velocity import *  # noqa: F401,F403
+from .velocity import __all__ as _velocity
 
 __all__ = (list(_error_dynamics) + list(_laws) + list(_closed_loop) + list(_task_space) +
            list(_velocity) + list(_hierarchy) +
