@@ -1,0 +1,11 @@
+"""Robot vision (Corke ch. 13; Zhang 2000; Hartley–Zisserman 4; Park 1994; Tsai 1989):
+pinhole cameras with OpenCV's distortion on robot frames (eye-in-hand) or in the world
+(eye-to-hand), homographies and camera pose (PnP), Zhang's camera calibration and hand–eye
+calibration AX = XB (Park–Martin, Tsai–Lenz).
+
+OpenCV is not needed: every algorithm here is numpy/scipy code (OpenCV is the tests' oracle).
+"""
+from .camera import *  # noqa: F401,F403
+from .camera import __all__ as _camera
+
+__all__ = list(_camera)
