@@ -7,5 +7,9 @@ OpenCV is not needed: every algorithm here is numpy/scipy code (OpenCV is the te
 """
 from .camera import *  # noqa: F401,F403
 from .camera import __all__ as _camera
+from .homography import *  # noqa: F401,F403
+from .homography import __all__ as _homography
+from .calibration import *  # noqa: F401,F403
+from .calibration import __all__ as _calibration
 
-__all__ = list(_camera)
+__all__ = list(_camera) + list(_homography) + list(_calibration)
