@@ -11,5 +11,7 @@ from .homography import *  # noqa: F401,F403
 from .homography import __all__ as _homography
 from .calibration import *  # noqa: F401,F403
 from .calibration import __all__ as _calibration
+from .hand_eye import *  # noqa: F401,F403
+from .hand_eye import __all__ as _hand_eye
 
-__all__ = list(_camera) + list(_homography) + list(_calibration)
+__all__ = list(_camera) + list(_homography) + list(_calibration) + list(_hand_eye)
