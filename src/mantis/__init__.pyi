@@ -20,6 +20,7 @@ from . import trajectory as trajectory
 from . import dynamics as dynamics
 from . import planning as planning
 from . import control as control
+from . import vision as vision
 from . import viz as viz
 from .model import library as models
 
@@ -169,3 +170,13 @@ from .control import (
     ErrorDynamics as ErrorDynamics, response_metrics as response_metrics,
     ResponseMetrics as ResponseMetrics, scaled_inertia as scaled_inertia,
     OperationalSpace as OperationalSpace, Impedance as Impedance)
+# mantis.vision — cameras, homographies and PnP, Zhang calibration, hand–eye AX = XB (Corke 13, Zhang 2000)
+from .vision import (
+    Camera as Camera, project as project, back_project as back_project,
+    camera_pose as camera_pose, project_world as project_world, homography as homography,
+    apply_homography as apply_homography, homography_to_pose as homography_to_pose,
+    solve_pnp as solve_pnp, PnPResult as PnPResult, PnPStatus as PnPStatus,
+    calibrate_camera as calibrate_camera, CalibrationResult as CalibrationResult,
+    CalibrationStatus as CalibrationStatus,
+    intrinsics_from_homographies as intrinsics_from_homographies, hand_eye as hand_eye,
+    HandEyeResult as HandEyeResult, HandEyeStatus as HandEyeStatus)

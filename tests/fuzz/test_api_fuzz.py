@@ -79,6 +79,41 @@ def _spatial():
     return out
 
 
+def _vision():
+    """vision: a camera, a 4×3 board seen in 3 views (pinhole, numpy only), 4 hand–eye stations."""
+    cam = mt.vision.Camera(500.0, 500.0, 160.0, 120.0, dist=(-0.1, 0.01, 0, 0, 0))
+    gx, gy = np.meshgrid(np.arange(4.0), np.arange(3.0))
+    board = np.c_[gx.ravel(), gy.ravel()] * 0.03 - [0.045, 0.03]
+    K = np.array([[500.0, 0, 160], [0, 500, 120], [0, 0, 1]])
+    views, Tv = [], []
+    for w in ([0.3, 0, 0], [0, 0.3, 0.1], [-0.2, 0.2, 0]):
+        Tk = mt.rp_to_transform(mt.exp3(w), [0, 0, 0.5])
+        h = (np.c_[board, np.zeros(12)] @ Tk[:3, :3].T + Tk[:3, 3]) @ K.T
+        views.append(h[:, :2] / h[:, 2:])
+        Tv.append(Tk)
+    views, Tv = np.array(views), np.array(Tv)
+    P3 = np.c_[board, np.zeros(12)]
+    Tg = np.array([mt.exp6([0.3 * k, -0.2 * k, 0.1 + 0.2 * k, 0.1, 0.2 * k, 0.3]) for k in range(4)])
+    Tc = np.linalg.inv(Tg @ T) @ mt.exp6([0, 0, 1.0, 0.5, 0, 0])
+    return {
+        "project": lambda c: ([cam, [[0.1, 0.0, 1.0], [0, 0.1, 2.0]]], {}),
+        "back_project": lambda c: ([cam, [[170.0, 120.0]]], {"depth": None}),
+        "camera_pose": lambda c: ([c["r2"], c["q"], None, T], {}),
+        "project_world": lambda c: ([cam, np.eye(4), [[0.1, 0.0, 1.0]]], {}),
+        "homography": lambda c: ([board, views[0]], {}),
+        "apply_homography": lambda c: ([np.eye(3) + 0.01, board], {}),
+        "homography_to_pose": lambda c: ([K @ Tv[0][:3][:, [0, 1, 3]], K], {}),
+        "solve_pnp": lambda c: ([cam, P3, mt.vision.project(cam, _tr(Tv[0], P3))[0]], {}),
+        "calibrate_camera": lambda c: ([board, views], {"distortion": 0}),
+        "intrinsics_from_homographies": lambda c: ([np.array([K @ t[:3][:, [0, 1, 3]] for t in Tv])], {}),
+        "hand_eye": lambda c: ([Tg, Tc], {"method": "park"}),
+    }
+
+
+def _tr(Tk, P):
+    return P @ Tk[:3, :3].T + Tk[:3, 3]
+
+
 TEMPLATES = {
     **_spatial(),
     "quat_multiply": lambda c: ([Q4, Q4], {}), "slerp": lambda c: ([R, R.T, 0.3], {}),
@@ -177,6 +212,8 @@ TEMPLATES = {
     "kalman_predict": lambda c: ([[1.0, 0, 0], np.eye(3), SA, 0.1 * np.eye(3)],
                                  {"B": SB, "u": [1.0]}),
     "kalman_update": lambda c: ([[1.0, 0, 0], np.eye(3), [0.5], SC, [[0.1]]], {}),
+    # vision: cameras, homographies, PnP, calibration, hand–eye (the data in _vision)
+    **_vision(),
 }
 
 # A first call compiles its kernels (on a cold cache under CI load a dynamics kernel for an

@@ -13,7 +13,7 @@ from .._result import Result, Status
 from .._validate import NONFINITE, as_float, count, fail, flag, positive, to_float
 from ..errors import InvalidInputError, ShapeError
 from .camera import Camera
-from .homography import (_pose_from_h, _se3_update, _transform, homography, point_jacobian,
+from .homography import (_finite, _pose_from_h, _se3_update, _transform, homography, point_jacobian,
                          pose_jacobian)
 
 __all__ = ["calibrate_camera", "CalibrationResult", "CalibrationStatus", "intrinsics_from_homographies"]
@@ -118,7 +118,7 @@ def _board(board):
 
 
 def calibrate_camera(board, image_points, *, image_size=None, skew=False, distortion=5,
-                     max_iters=100, tol=1e-15):
+                     max_iters=100, tol=1e-12):
     """Calibrate a camera from V views of a planar target (Zhang 2000).
 
     Parameters
@@ -129,7 +129,8 @@ def calibrate_camera(board, image_points, *, image_size=None, skew=False, distor
     skew : estimate the skew γ (default False: γ = 0, as OpenCV).
     distortion : how many of (k1, k2, p1, p2, k3) to estimate: 0, 2, 4 or 5 (OpenCV's default
         model; the others are held at 0).
-    max_iters, tol : Levenberg–Marquardt limits (tol on the relative step).
+    max_iters, tol : Levenberg–Marquardt limits (tol on the step, relative for intrinsics,
+        in rad and m for the poses).
 
     Returns a :class:`CalibrationResult`; DEGENERATE when the views do not determine K.
     """
@@ -138,8 +139,8 @@ def calibrate_camera(board, image_points, *, image_size=None, skew=False, distor
     if q.ndim != 3 or q.shape[1] != P.shape[0]:
         raise ShapeError("image_points", f"(V, {P.shape[0]}, 2) (one pixel per board point)",
                          q.shape)
-    if not np.isfinite(q).all():
-        fail(NONFINITE, "image_points", q)
+    _finite(q, "image_points")
+    _finite(P, "board")
     if P.shape[0] < 4:
         raise InvalidInputError(f"board needs at least 4 points, got {P.shape[0]}")
     sk = flag(skew, "skew")
@@ -151,7 +152,10 @@ def calibrate_camera(board, image_points, *, image_size=None, skew=False, distor
     V = q.shape[0]
     if V < (3 if sk else 2):
         raise InvalidInputError(f"calibration needs at least {3 if sk else 2} views, got {V}")
-    H = homography(np.broadcast_to(P, (V,) + P.shape), q)
+    try:
+        H = homography(np.broadcast_to(P, (V,) + P.shape), q)
+    except InvalidInputError as e:
+        raise InvalidInputError(f"image_points: {e}") from None
     K = intrinsics_from_homographies(H, skew=sk)
     if K is None:
         return _degenerate(V)
@@ -160,8 +164,11 @@ def calibrate_camera(board, image_points, *, image_size=None, skew=False, distor
     prm[:5] = K[0, 0], K[1, 1], K[0, 2], K[1, 2], K[0, 1] if sk else 0.0
     free = [0, 1, 2, 3] + ([4] if sk else []) + _DIST_FREE[distortion]
     P3 = np.c_[P, np.zeros(len(P))]
-    prm, T, status, it, r = _lm(prm, free, T, P3, q, iters, tol)
-    if status is None:
+    try:
+        prm, T, status, it, r = _lm(prm, free, T, P3, q, iters, tol)
+    except np.linalg.LinAlgError:
+        status = None
+    if status is None or not np.isfinite(prm).all():
         return _degenerate(V)
     e2 = (r ** 2).sum(-1)
     cam = Camera(prm[0], prm[1], prm[2], prm[3], skew=prm[4], dist=prm[5:],
@@ -221,16 +228,19 @@ def _lm(prm, free, T, P3, q, iters, tol):
         # normal equations with the block-diagonal pose part
         A = np.zeros((m + 6 * V, m + 6 * V))
         g = np.zeros(m + 6 * V)
-        A[:m, :m] = np.einsum("vki,vkj->ij", Ji, Ji)
-        g[:m] = np.einsum("vki,vk->i", Ji, e)
-        C = np.einsum("vki,vkj->vij", Ji, Jt)            # (V, m, 6)
-        D = np.einsum("vki,vkj->vij", Jt, Jt)            # (V, 6, 6)
+        JiT = np.swapaxes(Ji, 1, 2)
+        JtT = np.swapaxes(Jt, 1, 2)
+        flat = Ji.reshape(-1, m)
+        A[:m, :m] = flat.T @ flat
+        g[:m] = flat.T @ e.reshape(-1)
+        C = JiT @ Jt                                     # (V, m, 6)
+        D = JtT @ Jt                                     # (V, 6, 6)
         for v in range(V):
             s = m + 6 * v
             A[:m, s:s + 6] = C[v]
             A[s:s + 6, :m] = C[v].T
             A[s:s + 6, s:s + 6] = D[v]
-        g[m:] = np.einsum("vki,vk->vi", Jt, e).reshape(-1)
+        g[m:] = (JtT @ e[..., None]).reshape(-1)
         dA = np.diag(A).copy()
         d = np.linalg.solve(A + lam * np.diag(dA), g)
         pn = prm.copy()
@@ -238,17 +248,16 @@ def _lm(prm, free, T, P3, q, iters, tol):
         Tn = _se3_update(T, d[m:].reshape(V, 6))
         uvn, pcn = _project_all(pn, Tn, P3)
         cn = ((q - uvn) ** 2).sum() if uvn is not None else np.inf
+        small = (np.abs(d[:m]) <= tol * (1e-3 + np.abs(prm[free]))).all() and \
+            np.abs(d[m:]).max() <= tol
+        # or the cost is flat: the step changes it by rounding only (relative 1e-13)
+        small = small or abs(cost - cn) <= 1e-13 * cost
         if cn <= cost:
-            small = (np.abs(d[:m]) <= tol * (1e-3 + np.abs(prm[free]))).all() and \
-                np.abs(d[m:]).max() <= tol * 10
             prm, T, pc, r, cost = pn, Tn, pcn, q - uvn, cn
-            lam = max(lam * 0.1, 1e-15)
-            if small:
-                status = CalibrationStatus.SUCCESS
-                break
+            lam = max(lam * 0.1, 1e-12)
         else:
             lam *= 10.0
-            if lam > 1e8:   # no decrease possible: at the minimum to machine precision
-                status = CalibrationStatus.SUCCESS
-                break
+        if small:   # the step is at rounding level: the minimum to machine precision
+            status = CalibrationStatus.SUCCESS
+            break
     return prm, T, status, it, r

@@ -26,6 +26,9 @@ from ..kinematics.forward import fk
 
 __all__ = ["Camera", "project", "back_project", "camera_pose", "project_world"]
 
+#: coordinates beyond this magnitude overflow the squares the algorithms form
+BIG = 1e100
+
 
 @dataclass(frozen=True)
 class Camera:
@@ -152,6 +155,8 @@ def poses(T, name, *, batch=True) -> np.ndarray:
         raise ShapeError(name, "(4, 4)", a.shape)
     if not np.isfinite(a).all():
         fail(NONFINITE, name, a)
+    if a.size and np.abs(a).max() > BIG:
+        raise InvalidInputError(f"{name} is finite but too large to compute with")
     R = a[..., :3, :3]
     err = np.abs(np.swapaxes(R, -1, -2) @ R - np.eye(3)).max(initial=0.0)
     if (err > ROTATION_TOL or np.any(np.linalg.det(R) < 0)
@@ -217,6 +222,15 @@ def _distort_jac(prm, x, y):
 
 def _undistort(cam, uv, iters=50):
     """Newton's method on the distortion map from the distorted coordinates (the start)."""
+    with np.errstate(all="ignore"):
+        xy = _newton(cam, uv, iters)
+    if not np.isfinite(xy).all():
+        raise InvalidInputError("uv: pixels too far outside the image to undistort (the "
+                                "distortion model overflows there)")
+    return xy
+
+
+def _newton(cam, uv, iters):
     prm = cam._prm
     yd0 = (uv[..., 1] - cam.cy) / cam.fy
     xd0 = (uv[..., 0] - cam.cx - cam.skew * yd0) / cam.fx

@@ -17,7 +17,7 @@ import numpy as np
 from .._result import Result, Status
 from .._validate import NONFINITE, as_float, count, fail, positive
 from ..errors import InvalidInputError, ShapeError
-from .camera import Camera, _check_camera, _distort_jac, _run, poses
+from .camera import BIG, _check_camera, _distort_jac, _run, poses
 
 __all__ = ["homography", "apply_homography", "homography_to_pose", "solve_pnp", "PnPResult",
            "PnPStatus"]
@@ -26,6 +26,9 @@ __all__ = ["homography", "apply_homography", "homography_to_pose", "solve_pnp", 
 def _finite(a, name):
     if not np.isfinite(a).all():
         fail(NONFINITE, name, a)
+    if a.size and np.abs(a).max() > BIG:
+        raise InvalidInputError(f"{name} is finite but too large to compute with (largest "
+                                f"magnitude {np.abs(a).max():g})")
     return a
 
 
@@ -59,7 +62,7 @@ def _dlt(src, dst):
     r1 = np.stack([-x, -y, -one, zero, zero, zero, u * x, u * y, u], axis=-1)
     r2 = np.stack([zero, zero, zero, -x, -y, -one, v * x, v * y, v], axis=-1)
     A = np.concatenate([r1, r2], axis=-2).reshape(a.shape[:-2] + (2 * n, 9))
-    _, s, Vt = np.linalg.svd(A)
+    _, s, Vt = np.linalg.svd(A, full_matrices=False)
     if np.any(s[..., 7] <= 1e-10 * s[..., 0]):
         raise InvalidInputError("degenerate correspondences (three or more of four points "
                                 "collinear?): the homography is not determined")
@@ -181,6 +184,7 @@ class PnPStatus(Status):
     SUCCESS = "success", "converged: the reprojection error is at a minimum"
     MAX_ITERATIONS = "max_iterations", "stopped at max_iters before converging"
     BEHIND_CAMERA = "behind_camera", "the pose found puts points behind the camera"
+    DEGENERATE = "degenerate", "the points do not determine the pose (a singular system)"
 
 
 @dataclass(frozen=True, repr=False)
@@ -297,10 +301,17 @@ def solve_pnp(cam, p_W, uv, *, T0=None, max_iters=100, tol=1e-12):
     iters = count(max_iters, "max_iters", 1, 100_000)
     tol = positive(tol, "tol")
     if T0 is None:
-        T = _linear_pose(cam, P, cam.normalize(q))
+        xy = cam.normalize(q)
+        try:
+            T = _linear_pose(cam, P, xy)
+        except np.linalg.LinAlgError:
+            return PnPResult(np.full((4, 4), np.nan), PnPStatus.DEGENERATE, float("nan"), 0)
     else:
         T = poses(T0, "T0", batch=False).copy()
-    T, status, rms, it = _lm_pose(cam, T, P, q, iters, tol)
+    try:
+        T, status, rms, it = _lm_pose(cam, T, P, q, iters, tol)
+    except np.linalg.LinAlgError:
+        return PnPResult(np.full((4, 4), np.nan), PnPStatus.DEGENERATE, float("nan"), 0)
     return PnPResult(T, status, rms, it)
 
 
