@@ -93,7 +93,8 @@ def _vision():
         Tv.append(Tk)
     views, Tv = np.array(views), np.array(Tv)
     P3 = np.c_[board, np.zeros(12)]
-    Tg = np.array([mt.exp6([0.3 * k, -0.2 * k, 0.1 + 0.2 * k, 0.1, 0.2 * k, 0.3]) for k in range(4)])
+    Tg = np.array([mt.exp6(w) for w in ([0, 0, 0, 0.1, 0, 0], [0.5, 0, 0, 0, 0.2, 0],
+                                         [0, 0.6, 0, 0, 0, 0.3], [0.3, 0.3, 0.7, 0.1, 0.1, 0])])
     Tc = np.linalg.inv(Tg @ T) @ mt.exp6([0, 0, 1.0, 0.5, 0, 0])
     return {
         "project": lambda c: ([cam, [[0.1, 0.0, 1.0], [0, 0.1, 2.0]]], {}),

@@ -144,7 +144,8 @@ def calibrate_camera(board, image_points, *, image_size=None, skew=False, distor
     if P.shape[0] < 4:
         raise InvalidInputError(f"board needs at least 4 points, got {P.shape[0]}")
     sk = flag(skew, "skew")
-    if distortion not in _DIST_FREE or isinstance(distortion, bool):
+    if (isinstance(distortion, (bool, np.bool_)) or not isinstance(distortion, (int, np.integer))
+            or int(distortion) not in _DIST_FREE):
         raise InvalidInputError(f"distortion must be 0, 2, 4 or 5, got {distortion!r}")
     iters = count(max_iters, "max_iters", 0, 100_000)
     tol = positive(tol, "tol")
@@ -162,7 +163,7 @@ def calibrate_camera(board, image_points, *, image_size=None, skew=False, distor
     T = _pose_from_h(H, np.linalg.inv(K))
     prm = np.zeros(10)
     prm[:5] = K[0, 0], K[1, 1], K[0, 2], K[1, 2], K[0, 1] if sk else 0.0
-    free = [0, 1, 2, 3] + ([4] if sk else []) + _DIST_FREE[distortion]
+    free = [0, 1, 2, 3] + ([4] if sk else []) + _DIST_FREE[int(distortion)]
     P3 = np.c_[P, np.zeros(len(P))]
     try:
         prm, T, status, it, r = _lm(prm, free, T, P3, q, iters, tol)
