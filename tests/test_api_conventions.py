@@ -31,7 +31,8 @@ PACKAGES = ["spatial", "model", "kinematics", "kinematics.inverse", "dynamics", 
 _POSITIONAL = {"frame", "q0", "qd0", "tau0", "v_max", "a_max", "robot", "tau_max", "controller",
                "ref", "n", "T", "tau", "qd", "qdd", "obstacles", "goal", "path", "target",
                "duration", "seq", "intrinsic", "q",
-               "B", "C", "D"}  # the matrices of a linear system (mantis.control)
+               "B", "C", "D",  # the matrices of a linear system (mantis.control)
+               "depth"}  # mantis.vision.back_project(cam, uv, depth): the pixels' depths
 
 _BOOK = re.compile(r"\b(MR|ETH|Siciliano|Featherstone|Khatib|Lynch|LaValle|Park|Craig|Corke|"
                    r"Spong|Choset|Sugihara|Kuffner|Karaman|Dubins|Reeds|Carpentier|Paden|Kahan|"

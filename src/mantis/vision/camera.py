@@ -14,7 +14,7 @@ eye-to-hand when fixed in the world; :func:`project_world` projects world points
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import KW_ONLY, dataclass, field
 
 import numpy as np
 
@@ -49,6 +49,7 @@ class Camera:
     fy: float
     cx: float
     cy: float
+    _: KW_ONLY
     skew: float = 0.0
     dist: tuple | None = None
     width: int | None = None
