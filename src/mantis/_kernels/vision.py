@@ -14,8 +14,9 @@ N_PARAMS = 10
 
 
 @kernel
-def project_batch(P, prm, width, height, uv, depth, visible):
-    """P (N, 3) camera-frame points → uv (N, 2), depth (N,), visible (N,) bool.
+def project_batch(P, prm, width, height, uv, depth, visible, behind):
+    """P (N, 3) camera-frame points → uv (N, 2), depth (N,), visible (N,) bool; behind[0] is
+    set to the index of the first point with z ≤ 0 (−1 when there is none).
 
     A point with z ≤ 0 gets the principal point as uv and visible False; with width > 0 (and
     height > 0) a point must also land in [0, width) × [0, height). Returns NONFINITE when a
@@ -24,6 +25,7 @@ def project_batch(P, prm, width, height, uv, depth, visible):
     fx, fy, cx, cy, s = prm[FX], prm[FY], prm[CX], prm[CY], prm[SKEW]
     k1, k2, p1, p2, k3 = prm[K1], prm[K2], prm[P1], prm[P2], prm[K3]
     bounds = width > 0.0
+    behind[0] = -1
     for i in range(P.shape[0]):
         X = P[i, 0]
         Y = P[i, 1]
@@ -32,6 +34,8 @@ def project_batch(P, prm, width, height, uv, depth, visible):
             return NONFINITE
         depth[i] = Z
         if Z <= 0.0:
+            if behind[0] < 0:
+                behind[0] = i
             uv[i, 0] = cx
             uv[i, 1] = cy
             visible[i] = False

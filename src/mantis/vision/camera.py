@@ -134,6 +134,11 @@ def _points(x, name, n):
 
 def _run(cam, P, name):
     """(uv, depth, visible) of camera-frame points P (..., 3) through the kernel."""
+    return _run_first(cam, P, name)[:3]
+
+
+def _run_first(cam, P, name):
+    """:func:`_run` and the flat index of the first point behind the camera (−1: none)."""
     lead = P.shape[:-1]
     flat = np.ascontiguousarray(P, dtype=np.float64).reshape(-1, 3)
     n = flat.shape[0]
@@ -142,10 +147,11 @@ def _run(cam, P, name):
     vis = np.empty(n, dtype=np.bool_)
     w = float(cam.width) if cam.width is not None else 0.0
     h = float(cam.height) if cam.height is not None else 0.0
-    st = _k.project_batch(flat, cam._prm, w, h, uv, depth, vis)
+    first = np.empty(1, dtype=np.int64)
+    st = _k.project_batch(flat, cam._prm, w, h, uv, depth, vis, first)
     if st:
         fail(st, name, P)
-    return uv.reshape(lead + (2,)), depth.reshape(lead), vis.reshape(lead)
+    return uv.reshape(lead + (2,)), depth.reshape(lead), vis.reshape(lead), int(first[0])
 
 
 def poses(T, name, *, batch=True) -> np.ndarray:
@@ -194,12 +200,11 @@ def project(cam, p_C, *, return_visible=False):
     _check_camera(cam)
     ret = flag(return_visible, "return_visible")
     P = as_float(p_C, "p_C", (3,))
-    uv, depth, vis = _run(cam, P, "p_C")
+    uv, depth, vis, first = _run_first(cam, P, "p_C")
     if ret:
         return uv, depth, vis
-    behind = depth <= 0.0
-    if np.any(behind):
-        idx = np.argwhere(np.atleast_1d(behind))[0]
+    if first >= 0:
+        idx = np.unravel_index(first, P.shape[:-1]) if P.ndim > 1 else (0,)
         raise InvalidInputError(f"p_C has points behind the camera (z ≤ 0, first at index "
                                 f"{tuple(int(i) for i in idx)}); pass return_visible=True to "
                                 "get a visibility mask instead")
