@@ -28,6 +28,17 @@ CAM = mt.Camera(800.0, 790.0, 318.0, 243.0, dist=(-0.15, 0.08, 1e-3, -5e-4, -0.0
                 width=640, height=480)
 
 
+def numpy_project(P, prm):
+    """The same model in plain numpy (the second anchor)."""
+    fx, fy, cx, cy, s, k1, k2, p1, p2, k3 = prm
+    x, y = P[:, 0] / P[:, 2], P[:, 1] / P[:, 2]
+    r2 = x * x + y * y
+    rad = 1 + r2 * (k1 + r2 * (k2 + r2 * k3))
+    xd = x * rad + 2 * p1 * x * y + p2 * (r2 + 2 * x * x)
+    yd = y * rad + p1 * (r2 + 2 * y * y) + 2 * p2 * x * y
+    return np.stack([fx * xd + s * yd + cx, fy * yd + cy], -1)
+
+
 def projection_rows(n=10**6):
     rng = np.random.default_rng(0)
     P = rng.uniform([-1, -1, 1.5], [1, 1, 4], (n, 3))
@@ -35,8 +46,11 @@ def projection_rows(n=10**6):
     t = per_call(lambda: mt.project(CAM, P), number=5, repeat=5)
     z, K, d = np.zeros(3), CAM.K, CAM.dist_coeffs
     tc = per_call(lambda: cv2.projectPoints(P, z, z, K, d), number=1, repeat=3)
+    tn = per_call(lambda: numpy_project(P, CAM._prm), number=1, repeat=5)
     return [("project 10⁶ points", fmt(t), fmt(tc), f"{tc / t:.1f}×",
-             f"first call {fmt(first).strip()}; target ≤ 5 ms")]
+             f"first call {fmt(first).strip()}; target ≤ 5 ms; projectPoints also fills its "
+             "2N × 15 Jacobian"),
+            ("  (numpy, same model)", fmt(t), fmt(tn), f"{tn / t:.1f}×", "vectorized numpy anchor")]
 
 
 def calibration_data(rng, V=15):
