@@ -101,10 +101,17 @@ def _planning():
     mt.rrt_connect(w, q, q + 0.2, seed=0, max_samples=20)
 
 
+def _vision():
+    import mantis as mt
+    cam = mt.Camera(500.0, 500.0, 320.0, 240.0, dist=(-0.1, 0.01, 0.0, 0.0, 0.0))
+    mt.project(cam, [[0.1, 0.0, 1.0], [0.0, 0.1, 2.0]])
+
+
 #: name -> one small call of each kernel family (the README tour's functions).
 FAMILIES = {"spatial": _spatial, "kinematics": _kinematics, "ik": _ik,
             "analytic_ik": _analytic_ik, "dynamics": _dynamics, "simulate": _simulate,
-            "control": _control, "trajectory": _trajectory, "planning": _planning}
+            "control": _control, "trajectory": _trajectory, "planning": _planning,
+            "vision": _vision}
 
 
 def _run(name):
