@@ -24,8 +24,8 @@ class HandEyeStatus(Status):
     """How :func:`hand_eye` ended."""
 
     SUCCESS = "success", "solved"
-    DEGENERATE = "degenerate", ("the motions do not determine X (rotations about fewer than two "
-                                "distinct axes)")
+    DEGENERATE = "degenerate", ("the motions do not determine X (their rotation axes do not "
+                                "span three directions: rotate about more, different axes)")
 
 
 @dataclass(frozen=True, repr=False)
