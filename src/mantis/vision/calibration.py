@@ -67,8 +67,7 @@ def intrinsics_from_homographies(H, *, skew=False):
     H = as_float(H, "H", (3, 3))
     if H.ndim != 3:
         raise ShapeError("H", "(V, 3, 3)", H.shape)
-    if not np.isfinite(H).all():
-        fail(NONFINITE, "H", H)
+    _finite(H, "H")
     sk = flag(skew, "skew")
     need = 3 if sk else 2
     if H.shape[0] < need:
@@ -83,7 +82,10 @@ def intrinsics_from_homographies(H, *, skew=False):
     V = np.concatenate(rows, axis=0)
     if not sk:
         V = np.vstack([V, np.array([0, 1.0, 0, 0, 0, 0]) * np.abs(V).max()])
-    _, sv, Vt = np.linalg.svd(V)
+    try:
+        _, sv, Vt = np.linalg.svd(V)
+    except np.linalg.LinAlgError:
+        return None
     if sv.size < 6 or sv[4] <= 1e-9 * sv[0]:
         return None
     B11, B12, B22, B13, B23, B33 = Vt[-1]
