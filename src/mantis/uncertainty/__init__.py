@@ -2,5 +2,10 @@
 obstacles grown by position uncertainty, velocity obstacles (Fiorini and Shiller 1998) and
 pre-image backchaining (Lozano-Pérez, Mason and Taylor 1984)."""
 from .obstacles import GrownObstacle, chi2_scale, grow_obstacle, uncertain_obstacles
+from .velocity_obstacles import (ChoiceStatus, VelocityChoice, VelocityObstacle, choose_velocity,
+                                 velocity_obstacle)
+from .crossing import CrossingResult, CrossingStatus, simulate_crossing
 
-__all__ = ["GrownObstacle", "chi2_scale", "grow_obstacle", "uncertain_obstacles"]
+__all__ = ["GrownObstacle", "chi2_scale", "grow_obstacle", "uncertain_obstacles",
+           "VelocityObstacle", "velocity_obstacle", "choose_velocity", "VelocityChoice",
+           "ChoiceStatus", "simulate_crossing", "CrossingResult", "CrossingStatus"]
