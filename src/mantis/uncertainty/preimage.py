@@ -164,6 +164,7 @@ def _number(x, name):
 def _substep(world, X, D, delta):
     """One substep of length ``delta`` with directions D (N, 2) from free points X (N, 2)."""
     Y = X + delta * D
+    touched = []
     for A, N, lo, hi in world._walls():
         near = np.flatnonzero(((Y > lo) & (Y < hi)).all(1))
         if not len(near):
@@ -189,8 +190,10 @@ def _substep(world, X, D, delta):
         v = np.where(slide[:, None], dt - (world.friction * np.abs(dn) / np.where(
             nt > 0, nt, 1.0))[:, None] * dt, 0.0)
         Y[h] = C + ((1 - te) * delta)[:, None] * v
-    stuck = ~world.free(Y)                # a second contact (a concave corner): stop short
-    if stuck.any():
+        touched.append(h)
+    if touched:                           # a second contact (a concave corner): stop short
+        t = np.unique(np.concatenate(touched))
+        stuck = t[~world.free(Y[t])]
         Y[stuck] = X[stuck]
     return Y
 
@@ -206,18 +209,23 @@ def _patterns(world, theta, T):
 
 
 def _samples(world):
-    """(cell index (M,), points (M, 2)) of free sample points: 3 × 3 per cell."""
+    """(cell index (M,), points (M, 2)): 3 × 3 points per cell at the fractions −0.1, 0.5, 1.1
+    of its side — the outer ones a tenth of a cell beyond it, a margin for the points between
+    samples — each moved to 0.02 / 0.98 when not free, dropped when that is not free either."""
     if "samples" not in world._cache:
         ny, nx = world.shape
-        f = np.array([0.02, 0.5, 0.98])
-        ox, oy = np.meshgrid(f, f)
         J, I = np.divmod(np.arange(ny * nx), nx)
-        X = world.bounds[0] + world.cell * (I[:, None] + ox.ravel()[None])
-        Y = world.bounds[1] + world.cell * (J[:, None] + oy.ravel()[None])
-        P = np.stack([X.ravel(), Y.ravel()], 1)
-        P = np.minimum(P, world.bounds[2:] - 1e-9)
         c = np.repeat(np.arange(ny * nx), 9)
-        ok = world.free(P)
+        pts = []
+        for f in (np.array([-0.1, 0.5, 1.1]), np.array([0.02, 0.5, 0.98])):
+            ox, oy = np.meshgrid(f, f)
+            X = world.bounds[0] + world.cell * (I[:, None] + ox.ravel()[None])
+            Y = world.bounds[1] + world.cell * (J[:, None] + oy.ravel()[None])
+            P = np.stack([X.ravel(), Y.ravel()], 1)
+            pts.append(np.clip(P, world.bounds[:2] + 1e-9, world.bounds[2:] - 1e-9))
+        ok = world.free(pts[0])
+        P = np.where(ok[:, None], pts[0], pts[1])
+        ok |= world.free(pts[1])
         world._cache["samples"] = (c[ok], P[ok])
     return world._cache["samples"]
 
@@ -421,7 +429,7 @@ def compliant_motion(world, x, directions, *, length=None) -> np.ndarray:
 
 class ExecutionStatus(Status):
     SUCCESS = "success", "every run reached the goal"
-    FAILED = "failed", "some runs did not reach the goal (left the pre-images, or out of steps)"
+    FAILED = "failed", "some runs did not reach the goal (started outside the pre-images, or out of steps)"
 
 
 @dataclass(frozen=True, eq=False, repr=False)
@@ -479,15 +487,16 @@ def execute_backchain(plan, starts, *, seed=None, max_steps=None) -> ExecutionRe
     steps = np.zeros(N, dtype=np.int64)
     keep = min(N, 64)
     paths = [X[:keep].copy()]
-    for _ in range(int(max_steps)):
+    for it in range(int(max_steps)):
         c = w.cell_of(X)
         lv = _level(P, c)
         done |= ~failed & (w.in_goal(X) | (lv == 0))
-        failed |= ~done & (lv < 0)
+        if it == 0:                                    # starts outside the pre-images fail
+            failed |= ~done & (lv < 0)
         act = np.flatnonzero(~done & ~failed)
         if not len(act):
             break
-        new = act[lv[act] < stage[act]]
+        new = act[(lv[act] >= 0) & (lv[act] < stage[act])]
         stage[new] = lv[new]
         cmd[new] = plan.commands[R[stage[new] - 1, :, c[new]].argmax(1)]
         sw = gen.random(len(act)) < 0.1
