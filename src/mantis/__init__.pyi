@@ -20,6 +20,7 @@ from . import trajectory as trajectory
 from . import dynamics as dynamics
 from . import planning as planning
 from . import control as control
+from . import uncertainty as uncertainty
 from . import viz as viz
 from .model import library as models
 
@@ -169,3 +170,15 @@ from .control import (
     ErrorDynamics as ErrorDynamics, response_metrics as response_metrics,
     ResponseMetrics as ResponseMetrics, scaled_inertia as scaled_inertia,
     OperationalSpace as OperationalSpace, Impedance as Impedance)
+# mantis.uncertainty — motion under uncertainty (grown obstacles, velocity obstacles, pre-images)
+from .uncertainty import (
+    GrownObstacle as GrownObstacle, chi2_scale as chi2_scale, grow_obstacle as grow_obstacle,
+    uncertain_obstacles as uncertain_obstacles, VelocityObstacle as VelocityObstacle,
+    velocity_obstacle as velocity_obstacle, choose_velocity as choose_velocity,
+    VelocityChoice as VelocityChoice, VelocityChoiceStatus as VelocityChoiceStatus,
+    simulate_crossing as simulate_crossing, CrossingResult as CrossingResult,
+    CrossingStatus as CrossingStatus, CompliantWorld as CompliantWorld,
+    compliant_world as compliant_world, compliant_motion as compliant_motion,
+    backprojection as backprojection, backchain as backchain, BackchainResult as BackchainResult,
+    BackchainStatus as BackchainStatus, execute_backchain as execute_backchain,
+    BackchainRunResult as BackchainRunResult, BackchainRunStatus as BackchainRunStatus)

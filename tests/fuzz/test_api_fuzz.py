@@ -56,6 +56,24 @@ T = mt.exp6([0.1, 0.2, 0.3, 1, 2, 3])
 SA = np.array([[0.0, 1, 0], [0, 0, 1], [-1, -2, -3]])   # a controllable, observable system
 SB, SC = np.array([[0.0], [0], [1]]), np.array([[1.0, 0, 0]])
 W3, V6, Q4 = np.array([0.1, -0.2, 0.3]), np.array([0.1, 0.2, 0.3, 1, 2, 3]), np.array([1., 0, 0, 0])
+# uncertainty — motion under uncertainty: a polygon, a covariance, a small compliant world
+UPOLY, UCOV = np.array([[0.0, 0], [1, 0], [1, 1], [0, 1]]), np.array([[0.04, 0.01], [0.01, 0.02]])
+UOBS = [[[0, 0], [1.5, 0], [1.5, 0.5], [0, 0.5]], [[2.5, 0], [4, 0], [4, 0.5], [2.5, 0.5]]]
+UGOAL = [[1.5, 0], [2.5, 0], [2.5, 0.5], [1.5, 0.5]]
+
+
+@functools.lru_cache(None)
+def _u_world():
+    return mt.compliant_world(UOBS, UGOAL, bounds=(0, 0, 4, 3), cell=0.5)
+
+
+@functools.lru_cache(None)
+def _u_plan():
+    return mt.backchain(_u_world(), [1.0, 2.5], [-np.pi / 2, -np.pi / 3])
+
+
+def _u_vo():
+    return mt.velocity_obstacle([0, 0], 0.3, [2, 0.2], 0.3, [0, 0], tau=4.0)
 
 
 def _spatial():
@@ -177,6 +195,19 @@ TEMPLATES = {
     "kalman_predict": lambda c: ([[1.0, 0, 0], np.eye(3), SA, 0.1 * np.eye(3)],
                                  {"B": SB, "u": [1.0]}),
     "kalman_update": lambda c: ([[1.0, 0, 0], np.eye(3), [0.5], SC, [[0.1]]], {}),
+    # uncertainty — motion under uncertainty (grown obstacles, velocity obstacles, pre-images)
+    "chi2_scale": lambda c: ([0.95, 2], {}),
+    "grow_obstacle": lambda c: ([UPOLY, UCOV], {"level": 0.95, "tol": 1e-2}),
+    "uncertain_obstacles": lambda c: ([[UPOLY, UPOLY + 2.0], UCOV], {"scale": 2.0}),
+    "velocity_obstacle": lambda c: ([[0, 0], 0.3, [2, 0.5], 0.3, [-0.2, 0]], {"tau": 3.0}),
+    "choose_velocity": lambda c: ([[1.0, 0], [_u_vo()]], {"v_max": 1.0, "seed": 0}),
+    "simulate_crossing": lambda c: (["circle"], {"n_agents": 2, "dt": 0.1, "max_time": 12.0,
+                                                 "n_samples": 32, "seed": 0}),
+    "compliant_world": lambda c: ([UOBS, UGOAL], {"bounds": (0, 0, 4, 3), "cell": 0.5}),
+    "compliant_motion": lambda c: ([_u_world(), [[1.0, 1.5]], [-1.2]], {"length": 0.5}),
+    "backprojection": lambda c: ([_u_world(), None, -np.pi / 2], {}),
+    "backchain": lambda c: ([_u_world(), [1.0, 2.5], [-np.pi / 2, -np.pi / 3]], {"max_stages": 4}),
+    "execute_backchain": lambda c: ([_u_plan(), [[1.0, 2.5]]], {"seed": 0}),
 }
 
 # A first call compiles its kernels (on a cold cache under CI load a dynamics kernel for an

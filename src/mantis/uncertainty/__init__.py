@@ -2,16 +2,16 @@
 obstacles grown by position uncertainty, velocity obstacles (Fiorini and Shiller 1998) and
 pre-image backchaining (Lozano-Pérez, Mason and Taylor 1984)."""
 from .obstacles import GrownObstacle, chi2_scale, grow_obstacle, uncertain_obstacles
-from .velocity_obstacles import (ChoiceStatus, VelocityChoice, VelocityObstacle, choose_velocity,
+from .velocity_obstacles import (VelocityChoiceStatus, VelocityChoice, VelocityObstacle, choose_velocity,
                                  velocity_obstacle)
 from .crossing import CrossingResult, CrossingStatus, simulate_crossing
-from .preimage import (BackchainResult, BackchainStatus, CompliantWorld, ExecutionResult,
-                       ExecutionStatus, backchain, backprojection, compliant_motion,
+from .preimage import (BackchainResult, BackchainStatus, CompliantWorld, BackchainRunResult,
+                       BackchainRunStatus, backchain, backprojection, compliant_motion,
                        compliant_world, execute_backchain)
 
 __all__ = ["GrownObstacle", "chi2_scale", "grow_obstacle", "uncertain_obstacles",
            "VelocityObstacle", "velocity_obstacle", "choose_velocity", "VelocityChoice",
-           "ChoiceStatus", "simulate_crossing", "CrossingResult", "CrossingStatus",
+           "VelocityChoiceStatus", "simulate_crossing", "CrossingResult", "CrossingStatus",
            "CompliantWorld", "compliant_world", "compliant_motion", "backprojection",
            "backchain", "BackchainResult", "BackchainStatus", "execute_backchain",
-           "ExecutionResult", "ExecutionStatus"]
+           "BackchainRunResult", "BackchainRunStatus"]

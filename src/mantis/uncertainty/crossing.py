@@ -7,9 +7,11 @@ its goal at ``v_max``, with a seeded tilt of a few milliradians that breaks the 
 swap) and replaces it by :func:`~mantis.uncertainty.velocity_obstacles.choose_velocity` among the
 (reciprocal) velocity obstacles of the other agents and the VOs of the moving discs. Velocities
 are constant within a step, so the closest approach of every pair in it is exact (the clipped
-quadratic); agents of a pair that would still come closer than the sum of their radii stop for
-that step (repeated until no such pair is left among agents; a moving disc cannot stop, so the
-step then collides and the run says so). Arrived agents stay still and count as obstacles.
+quadratic). Agents of a pair that would still come closer than the sum of their radii choose
+again, one after the other, outside the one-step VOs of everyone's new velocities; any that
+still would stop for that step (repeated until no such pair is left among agents; a moving disc
+cannot stop, so the step then collides and the run says so). Arrived agents stay still and
+count as obstacles.
 """
 from __future__ import annotations
 
@@ -83,14 +85,14 @@ def _pair_min(P, V, R, dt):
     return d
 
 
-def simulate_crossing(scenario="circle", *, n_agents=8, radius=0.3, v_max=1.0, tau=3.0, dt=0.05,
+def simulate_crossing(scenario, *, n_agents=8, radius=0.3, v_max=1.0, tau=3.0, dt=0.05,
                       max_time=40.0, reciprocal=True, goal_tol=0.05, n_samples=128,
                       seed=None) -> CrossingResult:
     """Simulate velocity-obstacle agents (module docstring). ``scenario`` "circle": ``n_agents``
     discs swap to the antipodes of a circle; "stream": one robot crosses two lanes of discs moving
     at ±``v_max``/2 (``n_agents`` is ignored). ``tau`` the VO horizon, ``reciprocal`` RVOs between
     agents; ``seed`` the tilt of the preferred velocities and the velocity samples. Does not batch
-    (one run per call). Returns a :class:`CrossingResult`; positions (T + 1, N, 2).
+    (one run per call). Returns a :class:`CrossingResult` with positions of shape (T + 1, N, 2).
     Fiorini and Shiller 1998; van den Berg et al. 2008."""
     if scenario not in ("circle", "stream"):
         raise InvalidInputError(f"scenario must be 'circle' or 'stream', got {scenario!r}")
@@ -125,16 +127,24 @@ def simulate_crossing(scenario="circle", *, n_agents=8, radius=0.3, v_max=1.0, t
             status = CrossingStatus.SUCCESS
             break
         new = np.zeros((n, 2))
+        prefs = np.zeros((n, 2))
         for i in np.flatnonzero(~done):
             g = G[i] - P[i]
             dist = float(np.hypot(*g))
             c, s = np.cos(tilt[i]), np.sin(tilt[i])
             pref = min(v_max, dist / dt) * np.array([c * g[0] - s * g[1], s * g[0] + c * g[1]]) / dist
+            prefs[i] = pref
             vos = [velocity_obstacle(P[i], R[i], P[j], R[j], V[j], tau=tau, v_a=V[i],
                                      reciprocal=bool(reciprocal and not done[j]))
                    for j in range(n) if j != i]
             vos += [velocity_obstacle(P[i], R[i], Q[k], RQ[k], W[k], tau=tau) for k in range(m)]
             new[i] = _choose(pref, vos, v_max, gen, int(n_samples), 1e-9)[0]
+        d = _pair_min(np.vstack([P, Q]), np.vstack([new, W]), RR, dt)
+        for i in np.flatnonzero(((d[:n] < 0).any(1)) & ~done):   # re-choose, one at a time,
+            vos = [velocity_obstacle(P[i], R[i], P[j], R[j], new[j], tau=dt)   # against the
+                   for j in range(n) if j != i]                                 # others' new
+            vos += [velocity_obstacle(P[i], R[i], Q[k], RQ[k], W[k], tau=dt) for k in range(m)]
+            new[i] = _choose(prefs[i], vos, v_max, gen, int(n_samples), 1e-9)[0]
         while True:                       # stop agents whose pair would still collide
             d = _pair_min(np.vstack([P, Q]), np.vstack([new, W]), RR, dt)
             hit = (d < 0)[:n].any(1) & np.any(new != 0, axis=1)

@@ -33,7 +33,7 @@ from .._validate import to_float
 
 __all__ = ["GrownObstacle", "grow_obstacle", "uncertain_obstacles", "chi2_scale"]
 
-_MAX_DIRECTIONS = {2: 4096, 3: 1024}
+_MAX_DIRECTIONS = {2: 1024, 3: 1024}
 
 
 def chi2_scale(level, dim) -> float:
@@ -240,7 +240,11 @@ def _outer(core, r, S, chi, normals, edges, tol):
         U /= np.linalg.norm(U, axis=1, keepdims=True)
         h = _support(core, r, S, chi, U)
         b = h + 1e-12 * scale                  # round outward: the polytope must contain the sum
-        hs = HalfspaceIntersection(np.c_[U, -b], centre)
+        try:
+            hs = HalfspaceIntersection(np.c_[U, -b], centre)
+        except Exception as e:   # Qhull: a degenerate or overflowing input
+            raise InvalidInputError(f"the grown obstacle has no finite polytope ({type(e).__name__});"
+                                    " check the obstacle and cov") from None
         V = hs.intersections
         err = _hausdorff_bound(V, hs.dual_facets, _touch(core, r, S, chi, U, scale), U, core, r, S,
                                chi)
@@ -259,6 +263,8 @@ def _core_of(obstacle, index):
     if isinstance(obstacle, Shape):
         if obstacle.kind == "mesh":
             raise InvalidInputError(f"{name} is a mesh; grow its convex pieces (planning.convex)")
+        if np.abs(obstacle.vertices).max() + obstacle.radius > 1e100:
+            raise InvalidInputError(f"{name} is too large to compute with (|x| > 1e100)")
         return (obstacle.vertices, float(obstacle.radius), obstacle.normals, obstacle.edges,
                 "shape")
     P = to_float(obstacle, name)
@@ -266,6 +272,8 @@ def _core_of(obstacle, index):
         raise ShapeError(name, "(k ≥ 3, 2) polygon vertices, or a planning Shape", P.shape)
     if not np.isfinite(P).all():
         raise InvalidInputError(f"{name} contains NaN or inf")
+    if np.abs(P).max() > 1e100:
+        raise InvalidInputError(f"{name} is too large to compute with (|x| > 1e100)")
     from scipy.spatial import ConvexHull
     try:
         hull = ConvexHull(P)

@@ -39,7 +39,7 @@ from ..errors import InvalidInputError, ShapeError
 
 __all__ = ["CompliantWorld", "compliant_world", "compliant_motion", "backprojection",
            "backchain", "BackchainResult", "BackchainStatus", "execute_backchain",
-           "ExecutionResult", "ExecutionStatus"]
+           "BackchainRunResult", "BackchainRunStatus"]
 
 _TOL = 1e-9
 
@@ -427,13 +427,13 @@ def compliant_motion(world, x, directions, *, length=None) -> np.ndarray:
     return X
 
 
-class ExecutionStatus(Status):
+class BackchainRunStatus(Status):
     SUCCESS = "success", "every run reached the goal"
     FAILED = "failed", "some runs did not reach the goal (started outside the pre-images, or out of steps)"
 
 
 @dataclass(frozen=True, eq=False, repr=False)
-class ExecutionResult(Result):
+class BackchainRunResult(Result):
     """Monte-Carlo runs of a plan: ``reached`` (N,) bools, ``steps`` (N,) substeps used,
     ``final`` (N, 2) end points, ``paths`` (min(N, 64), S + 1, 2) the first runs' positions
     after each substep. LaValle 12.5."""
@@ -442,11 +442,11 @@ class ExecutionResult(Result):
     steps: np.ndarray
     final: np.ndarray
     paths: np.ndarray
-    status: ExecutionStatus
+    status: BackchainRunStatus
     _repr_fields = ("reached",)
 
 
-def execute_backchain(plan, starts, *, seed=None, max_steps=None) -> ExecutionResult:
+def execute_backchain(plan, starts, *, seed=None, max_steps=None) -> BackchainRunResult:
     """Run a :class:`BackchainResult` from ``starts`` (N, 2) in the continuous model, in
     substeps of half a cell: each stage holds the command whose backprojection holds the cell
     where the stage began until the robot enters the previous pre-image. The actual direction
@@ -454,7 +454,7 @@ def execute_backchain(plan, starts, *, seed=None, max_steps=None) -> ExecutionRe
     random direction, a third switch between the cone's edges at random times, a third redraw
     a uniform direction at random times. A run fails when it leaves the pre-images or after
     ``max_steps`` substeps (default: the plan's stages × twice the bounds' perimeter).
-    Returns an :class:`ExecutionResult`. Lozano-Pérez, Mason and Taylor 1984; LaValle 12.5."""
+    Returns an :class:`BackchainRunResult`. Lozano-Pérez, Mason and Taylor 1984; LaValle 12.5."""
     if not isinstance(plan, BackchainResult) or not plan.success:
         raise InvalidInputError("plan must be a successful BackchainResult (backchain)")
     w = plan.world
@@ -508,8 +508,8 @@ def execute_backchain(plan, starts, *, seed=None, max_steps=None) -> ExecutionRe
         X[act] = _substep(w, X[act], np.stack([np.cos(t), np.sin(t)], 1), delta)
         steps[act] += 1
         paths.append(X[:keep].copy())
-    st = ExecutionStatus.SUCCESS if done.all() else ExecutionStatus.FAILED
-    return ExecutionResult(done, steps, X, np.stack(paths, 1), st)
+    st = BackchainRunStatus.SUCCESS if done.all() else BackchainRunStatus.FAILED
+    return BackchainRunResult(done, steps, X, np.stack(paths, 1), st)
 
 
 def _level(P, c):

@@ -32,7 +32,7 @@ from .._validate import to_float
 from ..errors import InvalidInputError, ShapeError
 
 __all__ = ["VelocityObstacle", "velocity_obstacle", "choose_velocity", "VelocityChoice",
-           "ChoiceStatus"]
+           "VelocityChoiceStatus"]
 
 _EPS = 1e-9
 
@@ -175,7 +175,7 @@ def velocity_obstacle(p_a, r_a, p_b, r_b, v_b, *, tau=np.inf, v_a=None,
     return VelocityObstacle(vb, pb - pa, ra + rb, t, 1.0)
 
 
-class ChoiceStatus(Status):
+class VelocityChoiceStatus(Status):
     SUCCESS = "success", "a velocity outside every velocity obstacle"
     NO_FREE_VELOCITY = "no_free_velocity", ("every candidate velocity is inside a velocity "
                                             "obstacle; returned the one with the latest collision")
@@ -187,7 +187,7 @@ class VelocityChoice(Result):
     velocity. Fiorini and Shiller 1998."""
 
     velocity: np.ndarray
-    status: ChoiceStatus
+    status: VelocityChoiceStatus
     deviation: float
     _repr_fields = ("velocity", "deviation")
 
@@ -237,12 +237,12 @@ def _choose(v_pref, vos, v_max, gen, n_samples, margin):
     dev = np.hypot(*(C - v_pref).T)
     if not bad.all():
         i = int(np.argmin(np.where(bad, np.inf, dev)))
-        return C[i], ChoiceStatus.SUCCESS, float(dev[i])
+        return C[i], VelocityChoiceStatus.SUCCESS, float(dev[i])
     ttc = np.full(len(C), np.inf)
     for vo in vos:
         ttc = np.minimum(ttc, _time_to_collision(vo, C))
     i = int(np.argmin(dev / max(v_max, 1e-300) + 10.0 / np.maximum(ttc, 1e-9)))
-    return C[i], ChoiceStatus.NO_FREE_VELOCITY, float(dev[i])
+    return C[i], VelocityChoiceStatus.NO_FREE_VELOCITY, float(dev[i])
 
 
 def choose_velocity(v_pref, obstacles, *, v_max, n_samples=256, seed=None) -> VelocityChoice:
