@@ -68,9 +68,9 @@ for s, r in runs.items():
           f"t = {r.times[-1]:.2f} s, min separation {r.min_separation:.2e} (dense {dense:.2e})")
 
 # --- 3. pre-image backchaining ---------------------------------------------------------------
-floor = [[[0, 0], [2.8, 0], [2.8, 0.5], [0, 0.5]], [[3.2, 0], [6, 0], [6, 0.5], [3.2, 0.5]],
+floor = [[[0, 0], [2.75, 0], [2.75, 0.5], [0, 0.5]], [[3.25, 0], [6, 0], [6, 0.5], [3.25, 0.5]],
          [[0, 2.0], [2.0, 2.0], [2.0, 2.3], [0, 2.3]]]                       # floor, shelf
-hole = [[2.8, 0], [3.2, 0], [3.2, 0.45], [2.8, 0.45]]
+hole = [[2.75, 0], [3.25, 0], [3.25, 0.45], [2.75, 0.45]]            # whole cells of 0.25
 world = mt.compliant_world(floor, hole, bounds=(0, 0, 6, 4), uncertainty=np.radians(10),
                            friction=0.25, cell=0.25)
 commands = np.radians([-90, -60, -120, 0, 180])

@@ -102,7 +102,9 @@ def test_bad_input():
         compliant_world([], SLOT, bounds=(0, 0, 4))
     with pytest.raises(InvalidInputError, match="cell"):
         compliant_world([], SLOT, bounds=(0, 0, 4, 3), cell=1e-4)
-    w = compliant_world([], SLOT, bounds=(0, 0, 4, 3), cell=0.5)
+    with pytest.raises(InvalidInputError, match="whole"):     # no grid cell inside the goal
+        compliant_world([], SLOT, bounds=(0, 0, 4, 3), cell=0.5)
+    w = compliant_world([], SLOT, bounds=(0, 0, 4, 3), cell=0.2)
     assert backchain(w, [9.0, 9.0], [-1.5]).status.name == "START_INVALID"
     with pytest.raises(ShapeError, match="target"):
         backprojection(w, np.zeros((2, 2), bool), -1.5)

@@ -149,7 +149,11 @@ def compliant_world(obstacles, goal, *, bounds, uncertainty=0.15, friction=0.25,
     n = np.ceil((b[2] - b[0]) / h) * np.ceil((b[3] - b[1]) / h)
     if n > 200_000:
         raise InvalidInputError(f"cell gives {n:.0f} cells; at most 200000 (use a larger cell)")
-    return CompliantWorld(obs, g, b, a, mu, h)
+    w = CompliantWorld(obs, g, b, a, mu, h)
+    if not _goal_cells(w).any():
+        raise InvalidInputError("goal contains no whole free cell of the grid; use a smaller cell "
+                                "or a larger goal")
+    return w
 
 
 def _number(x, name):
@@ -164,8 +168,9 @@ def _number(x, name):
 def _substep(world, X, D, delta):
     """One substep of length ``delta`` with directions D (N, 2) from free points X (N, 2)."""
     Y = X + delta * D
-    touched = []
-    for A, N, lo, hi in world._walls():
+    touched, owner = [], []
+    walls = world._walls()
+    for j, (A, N, lo, hi) in enumerate(walls):
         near = np.flatnonzero(((Y > lo) & (Y < hi)).all(1))
         if not len(near):
             continue
@@ -191,10 +196,15 @@ def _substep(world, X, D, delta):
             nt > 0, nt, 1.0))[:, None] * dt, 0.0)
         Y[h] = C + ((1 - te) * delta)[:, None] * v
         touched.append(h)
+        owner.append(np.full(len(h), j))
     if touched:                           # a second contact (a concave corner): stop short
-        t = np.unique(np.concatenate(touched))
-        stuck = t[~world.free(Y[t])]
-        Y[stuck] = X[stuck]
+        t = np.concatenate(touched)
+        own = np.concatenate(owner)
+        stuck = np.zeros(len(t), dtype=bool)
+        for j, (A, N, lo, hi) in enumerate(walls):   # in (or on) any other polygon
+            s = np.einsum("nkj,kj->nk", Y[t, None, :] - A[None], N)
+            stuck |= (own != j) & (s < 1e-12).all(1)
+        Y[t[stuck]] = X[t[stuck]]
     return Y
 
 
