@@ -54,7 +54,7 @@ def test_backprojection_frictionless_is_the_sliding_funnel():
 
 @pytest.mark.parametrize("mu", [0.0, 0.3, 1.5])
 def test_compliant_motion_matches_the_generalized_damper(mu):
-    w = compliant_world([], [[3.5, 2.5], [3.9, 2.5], [3.9, 2.9]], bounds=(0, 0, 4, 3),
+    w = compliant_world([], [[3.4, 2.4], [3.8, 2.4], [3.8, 2.8], [3.4, 2.8]], bounds=(0, 0, 4, 3),
                         uncertainty=A, friction=mu, cell=0.2)
     L = 1.5
     Y = compliant_motion(w, [[1.0, 0.5]], [-np.pi / 4], length=L)[0]

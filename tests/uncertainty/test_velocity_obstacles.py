@@ -114,4 +114,4 @@ def test_bad_input():
     with pytest.raises(InvalidInputError, match="scenario"):
         simulate_crossing("square")
     with pytest.raises(InvalidInputError, match="dt"):
-        simulate_crossing(dt=5.0, tau=1.0)
+        simulate_crossing("circle", dt=5.0, tau=1.0)
