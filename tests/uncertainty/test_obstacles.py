@@ -110,7 +110,7 @@ def test_plan_among_grown_obstacles_keeps_the_ellipse_off():
     X = (pts[:, None, :] + Eb[None]).reshape(-1, 2)
     for P in polys:     # no ellipse point strictly inside an obstacle
         N = np.stack([np.roll(P, -1, 0)[:, 1] - P[:, 1], P[:, 0] - np.roll(P, -1, 0)[:, 0]], 1)
-        inside = ((X[:, None, :] - P[None]) @ np.eye(2) * N[None]).sum(2) < -1e-9
+        inside = np.einsum("nkj,kj->nk", X[:, None, :] - P[None], N) < -1e-9
         assert not inside.all(1).any()
 
 

@@ -151,7 +151,7 @@ class VelocityObstacle:
         return self.apex + np.array(out) / self.factor
 
     def _lines(self):
-        """(2, 2, 2): the two leg lines as (point, direction) in A's velocity plane."""
+        """The two leg lines as (point (2,), direction (2,)) pairs in A's velocity plane."""
         L = self.legs
         return [(self.apex, l / self.factor) for l in L] if np.isfinite(L).all() else []
 
