@@ -24,6 +24,7 @@ from ._jit import inline_kernel, kernel
 from .rnea import WW, rnea_core
 from .simulate import (EULER, RK4, SEMI_IMPLICIT, ST_CTRL, ST_FD, ST_NONFINITE, ST_OK,  # noqa: F401
                        builtin_fd)
+from .task_control import LAW_OSC, contact, task_law
 
 LAW_PID = 0
 LAW_PD_GRAVITY = 1
@@ -69,6 +70,16 @@ def law_torque(LI, KP, KI, KD, DM, gm, W, t, q, qd, qr, vr, ar, z, u, zero, tau)
 
 
 @kernel
+def evaluate(LI, KP, KI, KD, DM, gm, W, t, q, qd, qr, vr, ar, z, u, zero, TP, j, fs, zt, dtc,
+             tau):
+    """τ of any library law: the joint-space ones (:func:`law_torque`) or the task-space and
+    force laws (``task_control.task_law``, codes ≥ LAW_OSC). Returns a dynamics status."""
+    if LI[0] >= LAW_OSC:
+        return task_law(LI, KP, KI, KD, DM, gm, t, q, qd, qr, vr, ar, TP, j, fs, zt, dtc, tau)
+    return law_torque(LI, KP, KI, KD, DM, gm, W, t, q, qd, qr, vr, ar, z, u, zero, tau)
+
+
+@kernel
 def law_one(LI, KP, KI, KD, DM, gm, q, qd, qr, vr, ar, z, tau):
     """:func:`law_torque` for one evaluation from Python (allocates its scratch)."""
     n = q.shape[0]
@@ -78,12 +89,28 @@ def law_one(LI, KP, KI, KD, DM, gm, q, qd, qr, vr, ar, z, tau):
 
 
 @inline_kernel
-def _step(method, q, v, tau, h, P, IP, S):
-    """One integrator step of a fixed-base plant (q̇ = v), τ held; S (8, nv) scratch rows
-    a1 a2 a3 a4 v2 v3 v4 qs. Returns a dynamics status."""
+def _plant(q, v, tau, P, IP, PE, a):
+    """a = q̈ of the plant under τ plus the environment's contact torques (PE = (E, EI, fd,
+    idd, T, J6, Jc, tt, f), see ``task_control.contact``). Returns a dynamics status."""
+    E = PE[0]
+    if E.shape[0] == 0:
+        return builtin_fd(q, v, tau, P, IP, a)
+    tt = PE[7]
+    for i in range(q.shape[0]):
+        tt[i] = tau[i]
+    st = contact(q, v, E, PE[1], PE[2], PE[3], PE[4], PE[5], PE[6], tt, PE[8])
+    if st:
+        return st
+    return builtin_fd(q, v, tt, P, IP, a)
+
+
+@inline_kernel
+def _step(method, q, v, tau, h, P, IP, PE, S):
+    """One integrator step of a fixed-base plant (q̇ = v), τ held, the environment acting at
+    every stage; S (8, nv) scratch rows a1 a2 a3 a4 v2 v3 v4 qs. Returns a dynamics status."""
     n = q.shape[0]
     a1 = S[0]
-    st = builtin_fd(q, v, tau, P, IP, a1)
+    st = _plant(q, v, tau, P, IP, PE, a1)
     if st:
         return st
     if method == RK4:
@@ -98,19 +125,19 @@ def _step(method, q, v, tau, h, P, IP, S):
         for i in range(n):
             qs[i] = q[i] + h2 * v[i]
             v2[i] = v[i] + h2 * a1[i]
-        st = builtin_fd(qs, v2, tau, P, IP, a2)
+        st = _plant(qs, v2, tau, P, IP, PE, a2)
         if st:
             return st
         for i in range(n):
             qs[i] = q[i] + h2 * v2[i]
             v3[i] = v[i] + h2 * a2[i]
-        st = builtin_fd(qs, v3, tau, P, IP, a3)
+        st = _plant(qs, v3, tau, P, IP, PE, a3)
         if st:
             return st
         for i in range(n):
             qs[i] = q[i] + h * v3[i]
             v4[i] = v[i] + h * a3[i]
-        st = builtin_fd(qs, v4, tau, P, IP, a4)
+        st = _plant(qs, v4, tau, P, IP, PE, a4)
         if st:
             return st
         h6 = h / 6.0
@@ -130,7 +157,7 @@ def _step(method, q, v, tau, h, P, IP, S):
 
 @kernel
 def closed_loop(P, IP, LI, KP, KI, KD, ZL, DM, gm, q0, qd0, t0, dtc, nsub, method, R, NZ,
-                delay, TL, Q, QD, TAU, TCMD, SAT, ST):
+                delay, TL, Q, QD, TAU, TCMD, SAT, ST, TP, PE, NF, ZT, FE, FS):
     """Run N = Q.shape[0] − 1 control periods of length dtc from (q0, qd0).
 
     At control step j the law sees the measurement of step max(j − delay, 0) (stored state +
@@ -138,6 +165,9 @@ def closed_loop(P, IP, LI, KP, KI, KD, ZL, DM, gm, q0, qd0, t0, dtc, nsub, metho
     clipped to ±TL (SAT flags the clipped joints) and held over ``nsub`` integrator steps of
     dtc / nsub. The error integral z advances by dtc · e after each step, clamped to ±ZL, and
     stops on a joint while that joint saturates (conditional integration: anti-windup).
+    The environment PE (walls, see :func:`_plant`) acts inside the plant at every integrator
+    stage; FE[j] is its force on the robot at sample j and the law senses FS[j] = FE[m] +
+    NF[m]. Task-space laws read TP (``task_control.task_law``) and keep their state in ZT.
     Fills Q, QD (state at each control instant), TCMD (law), TAU (applied); ST[0] = the
     dynamics status behind a failure. Returns (status, samples filled).
     """
@@ -153,20 +183,30 @@ def closed_loop(P, IP, LI, KP, KI, KD, ZL, DM, gm, q0, qd0, t0, dtc, nsub, metho
     zero = np.zeros(n)
     W = np.zeros((max(DM.shape[0], 1), WW))
     S = np.zeros((8, n))
+    fc = np.zeros(3)
     N = Q.shape[0] - 1
     h = dtc / nsub
     for j in range(N + 1):
         for i in range(n):
             Q[j, i] = q[i]
             QD[j, i] = v[i]
+        if PE[0].shape[0] > 0:
+            st = contact(q, v, PE[0], PE[1], PE[2], PE[3], PE[4], PE[5], PE[6], PE[7], fc)
+            if st != 0:
+                ST[0] = st
+                return ST_FD, j + 1
+            for i in range(3):
+                FE[j, i] = fc[i]
         m = j - delay
         if m < 0:
             m = 0
         for i in range(n):
             qm[i] = Q[m, i] + NZ[m, i]
             vm[i] = QD[m, i] + NZ[m, n + i]
-        st = law_torque(LI, KP, KI, KD, DM, gm, W, t0 + j * dtc, qm, vm, R[j, 0], R[j, 1],
-                        R[j, 2], z, u, zero, tc)
+        for i in range(3):
+            FS[j, i] = FE[m, i] + NF[m, i]
+        st = evaluate(LI, KP, KI, KD, DM, gm, W, t0 + j * dtc, qm, vm, R[j, 0], R[j, 1],
+                      R[j, 2], z, u, zero, TP, j, FS[j], ZT, dtc, tc)
         if st != 0:
             ST[0] = st
             return ST_MODEL, j
@@ -195,7 +235,7 @@ def closed_loop(P, IP, LI, KP, KI, KD, ZL, DM, gm, q0, qd0, t0, dtc, nsub, metho
         if j == N:
             break
         for s in range(nsub):
-            st = _step(method, q, v, ta, h, P, IP, S)
+            st = _step(method, q, v, ta, h, P, IP, PE, S)
             if st != 0:
                 ST[0] = st
                 return ST_FD, j + 1
@@ -208,9 +248,11 @@ def closed_loop(P, IP, LI, KP, KI, KD, ZL, DM, gm, q0, qd0, t0, dtc, nsub, metho
 
 
 def closed_loop_python(law, *args):
-    """:func:`closed_loop` interpreted, with ``law_torque`` bound to the Python ``law``."""
+    """:func:`closed_loop` interpreted, with ``evaluate`` bound to the Python ``law``."""
     f = getattr(closed_loop, "py_func", closed_loop)
     g = dict(f.__globals__)
-    g["law_torque"] = law
+    g["evaluate"] = law
     g["_step"] = getattr(_step, "py_func", _step)
+    g["_step"] = types.FunctionType(g["_step"].__code__, dict(g["_step"].__globals__,
+                                    _plant=getattr(_plant, "py_func", _plant)), "_step")
     return types.FunctionType(f.__code__, g, f.__name__)(*args)

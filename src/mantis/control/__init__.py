@@ -27,10 +27,14 @@ from .statespace import (StateSpace, TransferFunction, c2d, canonical_form, char
                          modal_form, observability_rank, obsv, poles, ss2tf, state_response)
 from .task_space import *  # noqa: F401,F403
 from .task_space import __all__ as _task_space
+from .environment import Wall, contact_force  # noqa: E402  (force control, MR 11.5–11.7)
+from .force import Admittance, ForceControl, HybridMotionForce, JointImpedance  # noqa: E402
 
 __all__ = (list(_error_dynamics) + list(_laws) + list(_closed_loop) + list(_task_space) +
            ["LQRSolution", "acker", "dlqr", "lqr", "observer_gain", "place", "Estimate", "dlqe",
             "kalman_predict", "kalman_update", "linearize", "StateSpace", "TransferFunction",
             "c2d", "canonical_form", "charpoly", "controllability_rank", "ctrb",
             "is_controllable", "is_observable", "is_stable", "modal_form", "observability_rank",
-            "obsv", "poles", "ss2tf", "state_response"])
+            "obsv", "poles", "ss2tf", "state_response"] +
+           ["Wall", "contact_force", "ForceControl", "HybridMotionForce", "Admittance",
+            "JointImpedance"])

@@ -39,6 +39,7 @@ from .._result import Result, Status
 from .._validate import NONFINITE, count, fail, positive, to_float
 from ..errors import InvalidInputError, MantisError, ShapeError
 from .laws import _Law, _fixed_base
+from .task_space import _TaskLaw
 
 __all__ = ["simulate_control", "ControlResult", "ControlStatus", "SaturationEvent"]
 
@@ -72,7 +73,10 @@ class ControlResult(Result):
     t (N+1,); q, qd (N+1, nv) the true state; q_ref, qd_ref, qdd_ref the reference; error =
     q_ref − q; tau the applied (saturated) torque held over step j, tau_command the law's;
     saturated (N+1, nv) bool; events: :class:`SaturationEvent` list; status
-    :class:`ControlStatus`; compiled: whether the law ran inside the compiled loop.
+    :class:`ControlStatus`; compiled: whether the law ran inside the compiled loop;
+    contact_force (N+1, 3) the environment's force on the robot at each sample (world axes,
+    zeros without an environment); sensed_force (N+1, 3) what the laws saw (the force of
+    the delayed sample plus the sensor noise).
     """
 
     t: np.ndarray
@@ -88,6 +92,8 @@ class ControlResult(Result):
     status: ControlStatus
     events: list = field(default_factory=list)
     compiled: bool = True
+    contact_force: np.ndarray = None
+    sensed_force: np.ndarray = None
 
     _status_type = ControlStatus
     _repr_fields = ("t", "q", "tau", "events")
@@ -149,14 +155,33 @@ def _noise_std(x, n, name):
     return np.broadcast_to(a, (n,))
 
 
+def _takes_force(controller):
+    import inspect
+    try:
+        p = inspect.signature(controller).parameters
+    except (TypeError, ValueError):
+        return False
+    return "force" in p or any(a.kind is a.VAR_KEYWORD for a in p.values())
+
+
 def _python_law(controller, n, law_obj):
     name = getattr(controller, "__name__", type(controller).__name__)
+    task = isinstance(controller, _TaskLaw)
+    force = task or _takes_force(controller)
 
-    def law(LI, KP, KI, KD, DM, gm, W, t, q, qd, qr, vr, ar, z, u, zero, tau):
+    def law(LI, KP, KI, KD, DM, gm, W, t, q, qd, qr, vr, ar, z, u, zero, TP, j, fs, zt, dtc,
+            tau):
         ref = (qr.copy(), vr.copy(), ar.copy())
         try:
-            if law_obj:
+            if task:
+                k = controller._state_size
+                out = controller(t, q.copy(), qd.copy(), ref,
+                                 eint=zt[:k].copy() if k else None, force=fs.copy())
+                controller._advance(zt, dtc, t, q, qd, fs.copy())
+            elif law_obj:
                 out = controller(t, q.copy(), qd.copy(), ref, eint=z.copy())
+            elif force:
+                out = controller(t, q.copy(), qd.copy(), ref, force=fs.copy())
             else:
                 out = controller(t, q.copy(), qd.copy(), ref)
         except MantisError:
@@ -175,7 +200,7 @@ def _python_law(controller, n, law_obj):
 def simulate_control(robot, q0, qd0, controller, reference, t_final, *, dt=1e-3, substeps=1,
                      method="rk4", gravity=None, f_ext=None, saturate=True, tau_limit=None,
                      noise_q=0.0, noise_qd=0.0, seed=None, delay=0, compiled=True, t0=0.0,
-                     max_steps=10**7) -> ControlResult:
+                     max_steps=10**7, environment=None, noise_force=0.0) -> ControlResult:
     """Simulate ``robot`` under ``controller`` tracking ``reference`` from (q0, q̇0) over
     [t0, t0 + t_final] (MR 11.4, 11.8; MR's ``SimulateControl``; see the module docstring).
 
@@ -200,6 +225,11 @@ def simulate_control(robot, q0, qd0, controller, reference, t_final, *, dt=1e-3,
         ``delay`` control periods old (an int ≥ 0).
     compiled : False runs a library law through the interpreted loop (for comparisons).
     max_steps : bound on N.
+    environment : a :class:`~mantis.control.Wall`, a tuple of walls, or None: contact forces
+        evaluated inside the plant at every integrator stage (MR 11.5–11.7); the laws that
+        sense force (Impedance, ForceControl, HybridMotionForce, Admittance, JointImpedance, a
+        callable with a ``force`` keyword) get the sensed contact force (3,) on the robot.
+    noise_force : standard deviation (scalar or (3,)) of the force sensor's Gaussian noise.
 
     Returns
     -------
@@ -233,7 +263,8 @@ def simulate_control(robot, q0, qd0, controller, reference, t_final, *, dt=1e-3,
         raise InvalidInputError(f"t0 must be a finite number, got {type(t0).__name__}") from None
     if not math.isfinite(t0):
         raise InvalidInputError(f"t0 must be a finite number, got {t0:g}")
-    is_law = isinstance(controller, _Law)
+    is_task = isinstance(controller, _TaskLaw)
+    is_law = isinstance(controller, _Law) or is_task
     if not is_law and not callable(controller):
         raise InvalidInputError("controller must be a control law (PID, PDGravity, "
                                 "ComputedTorque) or a callable controller(t, q, qd, ref) -> tau")
@@ -255,13 +286,26 @@ def simulate_control(robot, q0, qd0, controller, reference, t_final, *, dt=1e-3,
         TL[:] = np.inf
     sq = _noise_std(noise_q, n, "noise_q")
     sv = _noise_std(noise_qd, n, "noise_qd")
+    sf = _noise_std(noise_force, 3, "noise_force")
     NZ = np.zeros((N + 1, 2 * n))
-    if (sq > 0).any() or (sv > 0).any():
+    NF = np.zeros((N + 1, 3))
+    gen = None
+    if (sq > 0).any() or (sv > 0).any() or (sf > 0).any():
         from .._validate import rng
-        NZ = rng(seed).standard_normal((N + 1, 2 * n)) * np.concatenate([sq, sv])
+        gen = rng(seed)
+    if (sq > 0).any() or (sv > 0).any():
+        NZ = gen.standard_normal((N + 1, 2 * n)) * np.concatenate([sq, sv])
+    if (sf > 0).any():
+        NF = gen.standard_normal((N + 1, 3)) * sf
     from ..dynamics.simulate import compiled_fd
+    from .environment import pack as _pack_environment
     P, IP = compiled_fd(robot, gravity, f_ext)
-    if is_law:
+    PE = _pack_environment(robot, environment)
+    TP = (robot._fdata, robot._idata, np.zeros((1, 3, 3)), np.zeros((8, 3, 3)), np.zeros(12))
+    ZT = np.zeros(6)
+    if is_task:
+        LI, KP, KI, KD, ZL, DM, gm, TP, ZT = controller._pack_task(n, tj)
+    elif is_law:
         LI, KP, KI, KD, ZL, DM, gm = controller._pack(n)
     else:
         LI, KP, KI, KD, ZL = (np.array([_k.LAW_PID], np.int64), np.zeros((n, n)),
@@ -273,8 +317,11 @@ def simulate_control(robot, q0, qd0, controller, reference, t_final, *, dt=1e-3,
     TC = np.zeros((N + 1, n))
     SAT = np.zeros((N + 1, n), dtype=np.bool_)
     ST = np.zeros(1, np.int64)
+    FE = np.zeros((N + 1, 3))
+    FS = np.zeros((N + 1, 3))
     args = (P, IP, LI, KP, KI, KD, ZL, DM, gm, np.ascontiguousarray(q0), np.ascontiguousarray(qd0),
-            t0, dt, substeps, m, R, NZ, delay, TL, Q, QD, TAU, TC, SAT, ST)
+            t0, dt, substeps, m, R, NZ, delay, TL, Q, QD, TAU, TC, SAT, ST, TP, PE, NF, ZT, FE,
+            FS)
     use_kernel = is_law and compiled is True
     if compiled not in (True, False):
         raise InvalidInputError(f"compiled must be True or False, got {compiled!r}")
@@ -304,6 +351,6 @@ def simulate_control(robot, q0, qd0, controller, reference, t_final, *, dt=1e-3,
     res = ControlResult(t=tj[:k], q=Q[:k], qd=QD[:k], q_ref=R[:k, 0], qd_ref=R[:k, 1],
                         qdd_ref=R[:k, 2], error=R[:k, 0] - Q[:k], tau=TAU[:k],
                         tau_command=TC[:k], saturated=S, status=status, events=events,
-                        compiled=use_kernel)
+                        compiled=use_kernel, contact_force=FE[:k], sensed_force=FS[:k])
     res._limit = TL
     return res

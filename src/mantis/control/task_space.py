@@ -22,6 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._kernels import task_control as _t
 from .._validate import NONFINITE, fail, to_float
 from ..errors import InvalidInputError, ShapeError, SingularityError
 from ..model.robot import Robot as _Robot
@@ -30,8 +31,74 @@ from .laws import _definite, _fixed_base, _gain, _gravity, _matrix, _reference, 
 __all__ = ["OperationalSpace", "Impedance"]
 
 
+class _TaskLaw:
+    """What the task-space and force laws share: the compiled loop's packed arguments
+    (``mantis._kernels.task_control.task_law``) and the law state of the interpreted loop."""
+
+    _code = _t.LAW_OSC
+    _state_size = 0
+
+    def _gains(self, TK, TV):
+        """Fill the (KN, 3, 3) gain slots and the TV vector (the law's own)."""
+        TK[_t.K_P] = _matrix(self.kp, 3, "kp")
+        TK[_t.K_D] = _matrix(self.kd, 3, "kd")
+
+    def _joint_gains(self, n):
+        return (_matrix(self.kp_null, n, "kp_null"), np.zeros((n, n)),
+                _matrix(self.kd_null, n, "kd_null"))
+
+    def _pack_task(self, n, tj):
+        """(LI, KP, KI, KD, ZL, DM, gm, TP, ZT) for the compiled loop at the instants tj."""
+        from ..dynamics._bodies import bodies
+        r = self.model
+        if r.nv != n:
+            raise ShapeError(f"{type(self).__name__} model", f"a robot with nv = {n}", (r.nv,))
+        XR = np.zeros((tj.shape[0], 3, 3))
+        if getattr(self, "target", None) is not None:
+            XR[:] = _desired_grid(self, tj)
+        TK = np.zeros((_t.KN, 3, 3))
+        TV = np.zeros(_t.VN)
+        self._gains(TK, TV)
+        KP, KI, KD = self._joint_gains(n)
+        ZT = np.zeros(6)
+        self._initial_state(ZT, XR)
+        return (np.array([self._code, r.frame_index(self.frame)], np.int64), KP, KI, KD,
+                np.full(n, np.inf), np.array(bodies(r).D), self.gravity,
+                (r._fdata, r._idata, XR, TK, TV), ZT)
+
+    def _initial_state(self, ZT, XR):
+        pass
+
+    def _advance(self, zt, dt, t, q, qd, force):
+        """Advance the law state zt (6,) by dt after an evaluation (interpreted loop)."""
+
+
+def _desired_grid(law, tj):
+    """(N+1, 3, 3): (x_d, ẋ_d, ẍ_d) of ``law`` at the instants tj (one sample call if it takes
+    an array of times)."""
+    out = np.zeros((tj.shape[0], 3, 3))
+    if isinstance(law.target, np.ndarray):
+        out[:, 0] = law.target
+        return out
+    try:
+        parts = law.target.sample(tj)[:3]
+        arr = [np.asarray(p, float) for p in parts]
+        if all(a.shape == (tj.shape[0], 3) for a in arr):
+            for i in range(3):
+                out[:, i] = arr[i]
+            if np.isfinite(out).all():
+                return out
+    except Exception:   # noqa: BLE001 — a scalar-only sample(t): one call per instant below
+        pass
+    for k, t in enumerate(tj):
+        out[k] = np.array(law.desired(t))
+    if not np.isfinite(out).all():
+        fail(NONFINITE, "target.sample(t)", out)
+    return out
+
+
 @dataclass(frozen=True, eq=False)
-class OperationalSpace:
+class OperationalSpace(_TaskLaw):
     """Operational-space position control with a null-space posture task (ETH 4.2–4.3).
 
     model : fixed-base Robot; target : (3,) position x_d of ``frame``'s origin in the world, or
@@ -94,8 +161,9 @@ class OperationalSpace:
         from ..kinematics.forward import fk
         return fk(self.model, q, self.frame)[:3, 3]
 
-    def __call__(self, t, q, qd, ref, eint=None):
-        """τ (nv,) at measured q, q̇ (nv,), posture ref (q_post (nv,) or a tuple led by it)."""
+    def __call__(self, t, q, qd, ref, eint=None, force=None):
+        """τ (nv,) at measured q, q̇ (nv,), posture ref (q_post (nv,) or a tuple led by it);
+        ``force`` (the sensed contact force) is not used."""
         r, n = self.model, self.model.nv
         q, qd, post = self._state(q, qd, ref)
         xd, vd, ad = self.desired(t)
@@ -142,6 +210,12 @@ class Impedance(OperationalSpace):
     kd: np.ndarray = 1.0        # the damping B
     mass: np.ndarray = 1.0
     f_tip: object = None
+    _code = _t.LAW_IMPEDANCE
+
+    def _gains(self, TK, TV):
+        super()._gains(TK, TV)
+        TK[_t.K_MINV] = np.linalg.inv(_matrix(self.mass, 3, "mass"))
+        TV[_t.V_FTIP:_t.V_FTIP + 6] = self.f_tip
 
     def __post_init__(self):
         super().__post_init__()
@@ -167,17 +241,30 @@ class Impedance(OperationalSpace):
         from ..kinematics.forward import fk
         return -fk(self.model, q, self.frame)[:3, :3] @ self.f_tip[3:]
 
-    def __call__(self, t, q, qd, ref, eint=None):
-        """τ (nv,) at measured q, q̇ (nv,), posture ref (q_post (nv,) or a tuple led by it)."""
+    def __call__(self, t, q, qd, ref, eint=None, force=None):
+        """τ (nv,) at measured q, q̇ (nv,), posture ref (q_post (nv,) or a tuple led by it) and
+        sensed contact force ``force`` (3,) on the frame origin, world axes (default 0)."""
         from ..kinematics.jacobian import jacobian
         r, n = self.model, self.model.nv
         q, qd, post = self._state(q, qd, ref)
+        fs = sensed(force)
         xd, vd, ad = self.desired(t)
         J, Jdqd, M, h, Lam, N = _task_terms(r, q, qd, self.frame, self.gravity)
         x = self.position(q)
         Md = _matrix(self.mass, 3, "mass")
-        acc = ad + np.linalg.solve(Md, self.environment_force(q) - self.damping @ (J @ qd - vd)
-                                   - self.stiffness @ (x - xd))
+        acc = ad + np.linalg.solve(Md, self.environment_force(q) + fs
+                                   - self.damping @ (J @ qd - vd) - self.stiffness @ (x - xd))
         a0 = _matrix(self.kp_null, n, "kp_null") @ (post - q) - _matrix(self.kd_null, n, "kd_null") @ qd
         Jb = jacobian(r, q, self.frame, ref="body")
-        return J.T @ (Lam @ (acc - Jdqd)) + h + Jb.T @ self.f_tip + N.T @ (M @ a0)
+        return (J.T @ (Lam @ (acc - Jdqd)) + h + Jb.T @ self.f_tip - J.T @ fs
+                + N.T @ (M @ a0))
+
+
+def sensed(force):
+    """The sensed contact force (3,) (None: no contact), checked."""
+    if force is None:
+        return np.zeros(3)
+    f = _vector(force, 3, "force")
+    if not np.isfinite(f).all():
+        fail(NONFINITE, "force", f)
+    return f
