@@ -169,3 +169,8 @@ from .control import (
     ErrorDynamics as ErrorDynamics, response_metrics as response_metrics,
     ResponseMetrics as ResponseMetrics, scaled_inertia as scaled_inertia,
     OperationalSpace as OperationalSpace, Impedance as Impedance)
+# mantis.control — contact environment, force, hybrid motion–force, admittance, joint impedance (MR 11.5–11.7)
+from .control import (
+    Wall as Wall, contact_force as contact_force, ForceControl as ForceControl,
+    HybridMotionForce as HybridMotionForce, Admittance as Admittance,
+    JointImpedance as JointImpedance)

@@ -124,12 +124,14 @@ def _laws(panda, x0, wall):
 def test_compiled_equals_interpreted(panda, floor):
     """Each task-space and force law runs inside the compiled loop and gives the trajectory of
     its numpy version in the interpreted loop (force-sensor noise and delay included)."""
-    x0, wall = floor
+    x0, _ = floor
+    wall = Wall(x0 + [0.0, 0.0, 0.001], [0.0, 0.0, 1.0], stiffness=1e4)   # 1 mm inside
     for law in _laws(panda, x0, wall):
         kw = dict(environment=wall, saturate=False, noise_force=0.5, seed=3, delay=1)
         a = simulate_control(panda, Q0, np.zeros(7), law, Q0, 0.03, **kw)
         b = simulate_control(panda, Q0, np.zeros(7), law, Q0, 0.03, compiled=False, **kw)
         assert a.compiled and not b.compiled and a.success and b.success
+        assert np.abs(a.contact_force[:, 2]).min() > 1.0
         np.testing.assert_allclose(a.q, b.q, atol=1e-11, err_msg=type(law).__name__)
         np.testing.assert_allclose(a.tau, b.tau, atol=1e-7 * (1 + np.abs(b.tau).max()),
                                    err_msg=type(law).__name__)

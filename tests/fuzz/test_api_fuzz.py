@@ -129,6 +129,11 @@ TEMPLATES = {
     "scaled_inertia": lambda c: ([c["ur5"], 1.1], {}),
     "task_space_inertia": lambda c: ([c["ur5"], np.full(6, .2)], {}),
     "friction_torque": lambda c: ([c["qd"]], {"viscous": 0.1}),
+    # control: contact environment and force control (MR 11.5–11.7)
+    "Wall": lambda c: ([[0, 0, 0.0], [0, 0, 1.0]], {"stiffness": 1e4, "offset": [0, 0, 0.0]}),
+    "contact_force": lambda c: ([c["r2"], c["q"], c["qd"], mt.Wall([0, 0, 0.1], [0, 0, 1.0])],
+                                {}),
+    "ForceControl": lambda c: ([c["ur5"], [0, 0, -1.0], 1.0, 1.0], {"damping": 1.0}),
     # trajectories
     "joint_trajectory": lambda c: ([[0, 0], [1, 1], 2.0], {}),
     "quintic_trajectory": lambda c: ([[0, 0], [1, 1], 2.0], {}),
