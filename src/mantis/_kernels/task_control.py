@@ -15,7 +15,8 @@ posture term Nᵀ M q̈₀ = M q̈₀ − Jᵀ Λ J q̈₀ with q̈₀ = K_p0 (q
     IMPEDANCE  ẍ* = ẍ_d + M_d⁻¹ (f_env − B (ẋ − ẋ_d) − K (x − x_d)), τ as OSC − Jᵀ f_s + J_bᵀ F_c
     FORCE      τ = g̃ + Jᵀ (F_d + K_fp F_e + K_fi ∫F_e − K_damp ẋ),  F_e = F_d − F_tip (MR eq. 11.50)
     HYBRID     τ = Jᵀ (P Λ (ẍ* − J̇ q̇) + (I − P)(F_d + K_fp F_e + K_fi ∫F_e)) + h + Nᵀ M q̈₀,
-               P = I − Aᵀ (A Λ⁻¹ Aᵀ)⁻¹ A Λ⁻¹, A = nᵀ (MR eqs. 11.63–11.64)
+               P = I − Aᵀ (A Λ⁻¹ Aᵀ)⁻¹ A Λ⁻¹, A = nᵀ (MR eqs. 11.63–11.64), the motion
+               errors of ẍ* taken along the free directions, S = I − n nᵀ
     ADMITTANCE M_d ẍ_a + B (ẋ_a − ẋ_d) + K (x_a − x_d) = f_s drives the reference x_a that an
                inner OSC loop tracks (MR 11.7.2)
     JOINT_IMP  q̈* = q̈_d + M_d⁻¹ (Jᵀ f_s − B (q̇ − q̇_d) − K (q − q_d)), τ = M̃ q̈* + h̃ − Jᵀ f_s
@@ -276,10 +277,26 @@ def task_law(LI, KP, KI, KD, DM, gm, t, q, qd, qr, vr, ar, TP, j, fs, zt, dtc, t
         for i in range(3):
             acc[i] += ad[i]
     else:
+        ex = np.empty(3)
+        ev = np.empty(3)
+        ea = np.empty(3)
         for i in range(3):
-            s = ad[i]
+            ex[i] = xd[i] - x[i]
+            ev[i] = vd[i] - xv[i]
+            ea[i] = ad[i]
+        if code == LAW_HYBRID:      # motion errors along the free directions only: (I − n nᵀ)
+            nn = TV[V_N:V_N + 3]
+            px = nn[0] * ex[0] + nn[1] * ex[1] + nn[2] * ex[2]
+            pv = nn[0] * ev[0] + nn[1] * ev[1] + nn[2] * ev[2]
+            pa = nn[0] * ea[0] + nn[1] * ea[1] + nn[2] * ea[2]
+            for i in range(3):
+                ex[i] -= px * nn[i]
+                ev[i] -= pv * nn[i]
+                ea[i] -= pa * nn[i]
+        for i in range(3):
+            s = ea[i]
             for k in range(3):
-                s += TK[K_D, i, k] * (vd[k] - xv[k]) + TK[K_P, i, k] * (xd[k] - x[k])
+                s += TK[K_D, i, k] * ev[k] + TK[K_P, i, k] * ex[k]
             acc[i] = s
     for i in range(3):
         e[i] = acc[i] - jdqd[i]
@@ -339,10 +356,4 @@ def task_law(LI, KP, KI, KD, DM, gm, t, q, qd, qr, vr, ar, TP, j, fs, zt, dtc, t
                 s += Jb[r, c] * TV[V_FTIP + r]
             tau[c] += s
     return 0
-
-
-@kernel
-def task_law_one(LI, KP, KI, KD, DM, gm, q, qd, qr, vr, ar, TP, fs, zt, tau):
-    """:func:`task_law` once from Python at step 0 (the law state is not advanced)."""
-    return task_law(LI, KP, KI, KD, DM, gm, 0.0, q, qd, qr, vr, ar, TP, 0, fs, zt, 0.0, tau)
 

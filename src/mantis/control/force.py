@@ -11,8 +11,9 @@ the wrench's force in world axes).
 * :class:`ForceControl` — τ = g̃(θ) + Jᵀ (F_d + K_fp F_e + K_fi ∫F_e − K_damp ẋ) (MR eq. 11.50).
 * :class:`HybridMotionForce` — natural constraint A = nᵀ (the wall normal: A ẋ = 0),
   P = I − Aᵀ (A Λ⁻¹ Aᵀ)⁻¹ A Λ⁻¹ (MR eq. 11.63) and τ = Jᵀ (P Λ (ẍ* − J̇ q̇) + (I − P)(F_d +
-  K_fp F_e + K_fi ∫F_e)) + h + Nᵀ M q̈₀ (MR eq. 11.64; ẍ* = ẍ_d + K_d ė + K_p e the motion
-  law along the free directions, Nᵀ M q̈₀ the posture task of :class:`OperationalSpace`).
+  K_fp F_e + K_fi ∫F_e)) + h + Nᵀ M q̈₀ (MR eq. 11.64; ẍ* = S ẍ_d + K_d S ė + K_p S e the
+  motion law along the free directions, S = I − n nᵀ, Nᵀ M q̈₀ the posture task of
+  :class:`OperationalSpace`).
 * :class:`Admittance` — M_d ẍ_a + B (ẋ_a − ẋ_d) + K (x_a − x_d) = f_s turns the sensed force into
   a reference x_a that an inner operational-space loop tracks (MR 11.7.2).
 * :class:`JointImpedance` — M_d ë + B ė + K e = τ_ext, e = q − q_d, τ_ext = Jᵀ f_s:
@@ -194,8 +195,9 @@ class HybridMotionForce(OperationalSpace):
         xd, vd, ad = self.desired(t)
         J, Jdqd, M, h, Lam, N = _task_terms(r, q, qd, self.frame, self.gravity)
         P = _projection(np.linalg.inv(Lam), self.normal)
-        acc = ad + _matrix(self.kd, 3, "kd") @ (vd - J @ qd) + _matrix(self.kp, 3, "kp") @ (
-            xd - self.position(q))
+        S = np.eye(3) - np.outer(self.normal, self.normal)    # the free directions
+        acc = S @ ad + _matrix(self.kd, 3, "kd") @ (S @ (vd - J @ qd)) + \
+            _matrix(self.kp, 3, "kp") @ (S @ (xd - self.position(q)))
         Ff = self.f_d + _matrix(self.kfp, 3, "kfp") @ self.force_error(force) + \
             _matrix(self.kfi, 3, "kfi") @ z
         a0 = _matrix(self.kp_null, n, "kp_null") @ (post - q) - \
