@@ -69,7 +69,7 @@ def law_torque(LI, KP, KI, KD, DM, gm, W, t, q, qd, qr, vr, ar, z, u, zero, tau)
     return 0
 
 
-@kernel
+@inline_kernel
 def evaluate(LI, KP, KI, KD, DM, gm, W, t, q, qd, qr, vr, ar, z, u, zero, TP, j, fs, zt, dtc,
              tau):
     """τ of any library law: the joint-space ones (:func:`law_torque`) or the task-space and
