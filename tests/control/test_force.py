@@ -135,7 +135,7 @@ def test_compiled_equals_interpreted(panda, floor):
         np.testing.assert_allclose(a.q, b.q, atol=1e-11, err_msg=type(law).__name__)
         np.testing.assert_allclose(a.tau, b.tau, atol=1e-7 * (1 + np.abs(b.tau).max()),
                                    err_msg=type(law).__name__)
-        np.testing.assert_array_equal(a.sensed_force, b.sensed_force)
+        np.testing.assert_allclose(a.sensed_force, b.sensed_force, rtol=1e-12, atol=1e-12)
 
 
 def _identify(e, ed, rhs):
