@@ -131,7 +131,7 @@ def test_compiled_equals_interpreted(panda, floor):
         a = simulate_control(panda, Q0, np.zeros(7), law, Q0, 0.03, **kw)
         b = simulate_control(panda, Q0, np.zeros(7), law, Q0, 0.03, compiled=False, **kw)
         assert a.compiled and not b.compiled and a.success and b.success
-        assert np.abs(a.contact_force[:, 2]).min() > 1.0
+        assert np.abs(a.contact_force[:, 2]).max() > 1.0
         np.testing.assert_allclose(a.q, b.q, atol=1e-11, err_msg=type(law).__name__)
         np.testing.assert_allclose(a.tau, b.tau, atol=1e-7 * (1 + np.abs(b.tau).max()),
                                    err_msg=type(law).__name__)

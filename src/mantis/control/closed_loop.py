@@ -304,7 +304,7 @@ def simulate_control(robot, q0, qd0, controller, reference, t_final, *, dt=1e-3,
     TP = (robot._fdata, robot._idata, np.zeros((1, 3, 3)), np.zeros((8, 3, 3)), np.zeros(12))
     ZT = np.zeros(6)
     if is_task:
-        LI, KP, KI, KD, ZL, DM, gm, TP, ZT = controller._pack_task(n, tj)
+        LI, KP, KI, KD, ZL, DM, gm, TP, ZT = controller._pack_task(n, tj, q0, qd0)
     elif is_law:
         LI, KP, KI, KD, ZL, DM, gm = controller._pack(n)
     else:

@@ -216,7 +216,7 @@ class Admittance(Impedance):
     """Admittance control (MR 11.7.2): the sensed force drives the reference x_a through
     M_d ẍ_a + B (ẋ_a − ẋ_d) + K (x_a − x_d) = f_s, and an inner operational-space loop
     ẍ* = ẍ_a + K_d,in (ẋ_a − ẋ) + K_p,in (x_a − x) tracks it (the sensed load is fed forward,
-    −Jᵀ f_s). x_a starts at x_d(t0) at rest.
+    −Jᵀ f_s). x_a starts where the task point is at the start of the run.
 
     model, target, posture gains, frame, gravity as :class:`Impedance`; kp = K, kd = B, mass =
     M_d : scalar, (3,) or (3, 3) symmetric positive definite; kp_inner, kd_inner : the inner
@@ -242,9 +242,14 @@ class Admittance(Impedance):
         TK[_t.K_IP] = _matrix(self.kp_inner, 3, "kp_inner")
         TK[_t.K_ID] = _matrix(self.kd_inner, 3, "kd_inner")
 
-    def _initial_state(self, ZT, XR):
-        ZT[:3] = XR[0, 0]
-        ZT[3:] = XR[0, 1]
+    def _start(self, q, qd):
+        """[x_a, ẋ_a] (6,) at the start: the task point's position and velocity at (q, q̇)."""
+        from ..kinematics.jacobian import jacobian
+        J = jacobian(self.model, q, self.frame, ref="hybrid")[3:]
+        return np.concatenate([self.position(q), J @ qd])
+
+    def _initial_state(self, ZT, q0, qd0):
+        ZT[:] = self._start(q0, qd0)
 
     def _reference_accel(self, t, state, force):
         xd, vd, _ = self.desired(t)
@@ -259,13 +264,13 @@ class Admittance(Impedance):
 
     def __call__(self, t, q, qd, ref, eint=None, force=None):
         """τ (nv,) at measured q, q̇ (nv,), posture ``ref``, admittance state ``eint`` =
-        [x_a, ẋ_a] (6,) (default [x_d(t), ẋ_d(t)]) and sensed contact force ``force`` (3,)."""
+        [x_a, ẋ_a] (6,) (default: the task point's at (q, q̇)) and sensed contact force
+        ``force`` (3,)."""
         r, n = self.model, self.model.nv
         q, qd, post = self._state(q, qd, ref)
         fs = sensed(force)
         if eint is None:
-            xd, vd, _ = self.desired(t)
-            state = np.concatenate([xd, vd])
+            state = self._start(q, qd)
         else:
             state = _integral(eint, 6)
         J, Jdqd, M, h, Lam, N = _task_terms(r, q, qd, self.frame, self.gravity)

@@ -47,7 +47,7 @@ class _TaskLaw:
         return (_matrix(self.kp_null, n, "kp_null"), np.zeros((n, n)),
                 _matrix(self.kd_null, n, "kd_null"))
 
-    def _pack_task(self, n, tj):
+    def _pack_task(self, n, tj, q0, qd0):
         """(LI, KP, KI, KD, ZL, DM, gm, TP, ZT) for the compiled loop at the instants tj."""
         from ..dynamics._bodies import bodies
         r = self.model
@@ -61,12 +61,12 @@ class _TaskLaw:
         self._gains(TK, TV)
         KP, KI, KD = self._joint_gains(n)
         ZT = np.zeros(6)
-        self._initial_state(ZT, XR)
+        self._initial_state(ZT, q0, qd0)
         return (np.array([self._code, r.frame_index(self.frame)], np.int64), KP, KI, KD,
                 np.full(n, np.inf), np.array(bodies(r).D), self.gravity,
                 (r._fdata, r._idata, XR, TK, TV), ZT)
 
-    def _initial_state(self, ZT, XR):
+    def _initial_state(self, ZT, q0, qd0):
         pass
 
     def _advance(self, zt, dt, t, q, qd, force):
