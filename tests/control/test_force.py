@@ -162,7 +162,8 @@ def test_impedance_identified_against_the_wall(panda, floor):
 
 def test_admittance_identified_apparent_impedance(panda, floor):
     """Admittance control (MR 11.7.2): the apparent impedance of the real end effector,
-    identified as for impedance control, matches M_d, B, K of the admittance law (3 %)."""
+    identified per axis as for impedance control, matches M_d, B, K of the admittance law
+    (2 %; the inner loop's lag is the difference)."""
     x0, wall = floor
     K, B, Md = np.diag([400.0, 600.0, 800.0]), np.diag([60.0, 80.0, 100.0]), 2.0
     xt = x0 + [0.01, -0.01, -0.01]
@@ -172,9 +173,11 @@ def test_admittance_identified_apparent_impedance(panda, floor):
                            saturate=False)
     assert res.success and np.abs(res.contact_force[:, 2]).max() > 1.0
     x, xd, xdd = _task_acc(panda, res, wall)
-    K_id, B_id = _identify(x - xt, xd, res.contact_force - Md * xdd)
-    assert np.abs(np.diag(K_id) / np.diag(K) - 1).max() < 0.03
-    assert np.abs(np.diag(B_id) / np.diag(B) - 1).max() < 0.03
+    rhs = res.contact_force - Md * xdd
+    for i in range(3):      # per axis: e_x and e_y move alike, a joint fit is ill-conditioned
+        A = np.stack([x[:, i] - xt[i], xd[:, i]], axis=1)
+        (k, b), *_ = np.linalg.lstsq(A, rhs[:, i], rcond=None)
+        assert abs(k / K[i, i] - 1) < 0.02 and abs(b / B[i, i] - 1) < 0.02, (i, k, b)
 
 
 def test_joint_impedance_identified(panda, floor):
