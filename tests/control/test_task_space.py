@@ -25,7 +25,7 @@ def test_primary_exact_null_space_converges(panda):
     law = OperationalSpace(panda, x0 + e0, wn * wn, 2 * wn, kp_null=25.0, kd_null=10.0)
     post = Q0 + np.array([0.4, 0.0, -0.4, 0.0, 0.4, 0.0, -0.4])
     res = simulate_control(panda, Q0, np.zeros(7), law, post, 2.0, dt=5e-4, saturate=False)
-    assert res.success and not res.compiled
+    assert res.success and res.compiled        # the law runs inside the compiled loop
     x = np.array([law.position(q) for q in res.q])
     # critically damped task error from rest: e(t) = e0 (1 + ω_n t) exp(−ω_n t)
     want = e0 * ((1 + wn * res.t) * np.exp(-wn * res.t))[:, None]
