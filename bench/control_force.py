@@ -46,7 +46,7 @@ def main():
     print(f"  interpreted loop (scaled from {T_py} s) {py:8.2f} s   real-time factor "
           f"{10.0 / py:7.2f}x")
     print(f"  ratio interpreted / compiled       {py / best:8.1f}x")
-    print(f"  final contact force {-res.contact_force[-1, 2]:.3f} N (F_d = 20 N)")
+    print(f"  final force on the wall {res.contact_force[-1, 2]:.3f} N (F_d = 20 N)")
 
 
 if __name__ == "__main__":

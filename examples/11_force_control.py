@@ -35,8 +35,8 @@ goal = x0 + [0.0, 0.03, 0.0]
 res = run(HybridMotionForce(panda, goal, 900.0, 60.0, kp_null=10.0, kd_null=5.0, normal=floor,
                             f_d=fd, kfp=1.0, kfi=20.0))
 x = mt.fk(panda, res.q[-1])[:3, 3]
-print(f"hybrid: exerted {-res.contact_force[-1, 2]:.3f} N, y error {abs(x[1] - goal[1]):.1e} m")
-assert abs(-res.contact_force[-1, 2] - 20.0) < 0.2 and abs(x[1] - goal[1]) < 1e-3
+print(f"hybrid: pushes {res.contact_force[-1, 2]:.3f} N, y error {abs(x[1] - goal[1]):.1e} m")
+assert abs(res.contact_force[-1, 2] - 20.0) < 0.2 and abs(x[1] - goal[1]) < 1e-3
 
 # Impedance control (MR 11.7.1) with a target 9 mm inside the wall: springs in series.
 K = 2000.0
