@@ -38,8 +38,8 @@ def main():
     t = time.perf_counter()
     run(T_py, False)
     py = (time.perf_counter() - t) * 10.0 / T_py
-    print(f"hybrid motion–force, Panda on a wall, 10 s at 1 kHz, RK4 (10 000 steps, 40 000 "
-          f"contact + forward-dynamics evaluations)")
+    print("hybrid motion–force, Panda on a wall, 10 s at 1 kHz, RK4 (10 000 steps, 40 000 "
+          "contact + forward-dynamics evaluations)")
     print(f"  first call (compile or cache load) {first:8.2f} s")
     print(f"  compiled loop                      {best:8.3f} s   real-time factor "
           f"{10.0 / best:7.1f}x")
