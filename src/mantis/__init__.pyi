@@ -201,3 +201,8 @@ from .uncertainty import (
     backprojection as backprojection, backchain as backchain, BackchainResult as BackchainResult,
     BackchainStatus as BackchainStatus, execute_backchain as execute_backchain,
     BackchainRunResult as BackchainRunResult, BackchainRunStatus as BackchainRunStatus)
+# mantis.control — contact environment, force, hybrid motion–force, admittance, joint impedance (MR 11.5–11.7)
+from .control import (
+    Wall as Wall, contact_force as contact_force, ForceControl as ForceControl,
+    HybridMotionForce as HybridMotionForce, Admittance as Admittance,
+    JointImpedance as JointImpedance)

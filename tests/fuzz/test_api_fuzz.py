@@ -188,6 +188,11 @@ TEMPLATES = {
                                              c["q"] + 0.1, 0.05], {"dt": 1e-2, "noise": 1e-3,
                                                                    "seed": 0}),
     "desired_twist": lambda c: ([T, np.eye(4), 0.1], {}),
+    # control: contact environment and force control (MR 11.5–11.7)
+    "Wall": lambda c: ([[0, 0, 0.0], [0, 0, 1.0]], {"stiffness": 1e4, "offset": [0, 0, 0.0]}),
+    "contact_force": lambda c: ([c["r2"], c["q"], c["qd"], mt.Wall([0, 0, 0.1], [0, 0, 1.0])],
+                                {}),
+    "ForceControl": lambda c: ([c["ur5"], [0, 0, -1.0], 1.0, 1.0], {"damping": 1.0}),
     # trajectories
     "joint_trajectory": lambda c: ([[0, 0], [1, 1], 2.0], {}),
     "quintic_trajectory": lambda c: ([[0, 0], [1, 1], 2.0], {}),
