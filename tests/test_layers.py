@@ -50,7 +50,7 @@ def test_planted_violations_are_caught(tmp_path):
     # a package of the open issues is bound the moment it exists
     (m / "control").mkdir(exist_ok=True)          # exists now: overwrite its __init__
     (m / "control" / "__init__.py").write_text("from ..viz import plots  # noqa\n")
-    (m / "sensors").mkdir()
+    (m / "sensors").mkdir(exist_ok=True)        # exists now: overwrite its __init__
     (m / "sensors" / "__init__.py").write_text("")
     _plant(m / "planning" / "graphs.py", "def _planted():\n    from .. import sensors  # noqa")
     rc, out = lint(src)

@@ -20,6 +20,7 @@ from . import trajectory as trajectory
 from . import dynamics as dynamics
 from . import planning as planning
 from . import control as control
+from . import sensors as sensors
 from . import viz as viz
 from .model import library as models
 
@@ -169,3 +170,12 @@ from .control import (
     ErrorDynamics as ErrorDynamics, response_metrics as response_metrics,
     ResponseMetrics as ResponseMetrics, scaled_inertia as scaled_inertia,
     OperationalSpace as OperationalSpace, Impedance as Impedance)
+# mantis.sensors — inertial sensing: IMU models on robot frames and attitude filters (Corke 3.4)
+from .sensors import (
+    imu_signals as imu_signals, specific_force as specific_force, angular_rate as angular_rate,
+    IMUSignals as IMUSignals, SensorErrors as SensorErrors, simulate_imu as simulate_imu,
+    simulate_imu_trajectory as simulate_imu_trajectory, IMUData as IMUData,
+    IMUStatus as IMUStatus, integrate_gyro as integrate_gyro,
+    complementary_filter as complementary_filter, attitude_ekf as attitude_ekf,
+    attitude_errors as attitude_errors, plot_attitude_error as plot_attitude_error,
+    AttitudeResult as AttitudeResult, AttitudeStatus as AttitudeStatus)

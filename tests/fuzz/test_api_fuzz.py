@@ -177,6 +177,24 @@ TEMPLATES = {
     "kalman_predict": lambda c: ([[1.0, 0, 0], np.eye(3), SA, 0.1 * np.eye(3)],
                                  {"B": SB, "u": [1.0]}),
     "kalman_update": lambda c: ([[1.0, 0, 0], np.eye(3), [0.5], SC, [[0.1]]], {}),
+    # sensors: an IMU on the UR5's flange along 3 samples; filters on 4 readings
+    "imu_signals": lambda c: ([c["ur5"], np.full((3, 6), .2), np.full(6, .5), np.full(6, .1)],
+                              {"T_frame_sensor": T, "gravity": [0, 0, -9.81]}),
+    "specific_force": lambda c: ([c["ur5"], np.full(6, .2), np.full(6, .5), np.full(6, .1)], {}),
+    "angular_rate": lambda c: ([c["ur5"], np.full(6, .2), np.full(6, .5)], {}),
+    "SensorErrors": lambda c: ([], {"noise_density": 1e-3, "bias": W3, "bias_walk": 1e-4,
+                                    "scale": 0.01, "misalignment": None, "range": 100.0}),
+    "simulate_imu": lambda c: ([c["r2"], np.full((3, 2), .2), np.full((3, 2), .5), np.zeros(2)],
+                               {"dt": 0.01, "accel_errors": mt.SensorErrors(noise_density=1e-3),
+                                "seed": 0}),
+    "simulate_imu_trajectory": lambda c: ([c["r2"], mt.joint_trajectory([0, 0], [1, 1], 0.1)],
+                                          {"rate": 100.0, "seed": 0}),
+    "integrate_gyro": lambda c: ([np.tile(W3, (4, 1))], {"dt": 0.01, "q0": Q4}),
+    "complementary_filter": lambda c: ([np.tile(W3, (4, 1)), np.tile([0, 0, 9.81], (4, 1))],
+                                       {"dt": 0.01, "kp": 1.0, "ki": 0.1}),
+    "attitude_ekf": lambda c: ([np.tile(W3, (4, 1)), np.tile([0, 0, 9.81], (4, 1))],
+                               {"dt": 0.01, "P0": 0.1, "gyro_bias_walk": 1e-4}),
+    "attitude_errors": lambda c: ([np.tile(Q4, (4, 1)), np.tile(R, (4, 1, 1))], {}),
 }
 
 # A first call compiles its kernels (on a cold cache under CI load a dynamics kernel for an

@@ -338,8 +338,9 @@ def attitude_ekf(gyro, accel, *, dt, q0=None, P0=None, gyro_noise=1e-3, accel_no
 
 
 def plot_attitude_error(*results, ax=None, labels=None):
-    """Plot the attitude and tilt errors (degrees) over time of one or more
-    :class:`AttitudeResult` run with a truth (Corke 3.4.4). Needs matplotlib; returns the axes."""
+    """Plot the attitude and tilt errors (degrees, log scale) over time, the (N,) arrays
+    ``attitude_error`` and ``tilt_error`` of one or more :class:`AttitudeResult` run with a
+    truth (Corke 3.4.4). Needs matplotlib; returns the axes."""
     try:
         import matplotlib.pyplot as plt
     except ImportError as e:  # pragma: no cover
