@@ -91,13 +91,12 @@ def _qnorm(q):
     return (q[0] / n, q[1] / n, q[2] / n, q[3] / n)
 
 
-def _rot_T(q, v):
-    """R(q)ᵀ v."""
-    w, x, y, z = q
-    R = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-                  [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-                  [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
-    return R.T @ v
+def _rot_T_s(q, vx, vy, vz):
+    """R(q)ᵀ v on scalars: v + 2w (u × v) + 2 u × (u × v) with u = −q_v (the conjugate)."""
+    w, ux, uy, uz = q[0], -q[1], -q[2], -q[3]
+    cx, cy, cz = uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx
+    return (vx + 2 * (w * cx + uy * cz - uz * cy), vy + 2 * (w * cy + uz * cx - ux * cz),
+            vz + 2 * (w * cz + ux * cy - uy * cx))
 
 
 def _skew(v):
@@ -233,22 +232,26 @@ def complementary_filter(gyro, accel, *, dt, q0=None, kp=1.0, ki=0.0, gravity=No
     gate = _gate(accel_gate)
     R_true = _truth(R_true, w.shape[0])
     q = _q0(q0)
-    b = np.zeros(3)
-    n = w.shape[0]
-    Q = np.empty((n, 4))
-    B = np.empty((n, 3))
-    for k in range(n):
+    ux, uy, uz = up.tolist()
+    bx = by = bz = ex = ey = ez = 0.0
+    W, A = w.tolist(), a.tolist()        # Python floats: the loop runs on scalars
+    Q, B = [], []
+    for k in range(len(W)):
         if k:
-            x, y, z = (w[k - 1] - b + kp * e) * dt
-            q = _qnorm(_qmul(q, _qexp(x, y, z)))
-        e = np.zeros(3)
-        fa = a[k]
-        fn = math.sqrt(fa @ fa)
+            wx, wy, wz = W[k - 1]
+            q = _qnorm(_qmul(q, _qexp((wx - bx + kp * ex) * dt, (wy - by + kp * ey) * dt,
+                                      (wz - bz + kp * ez) * dt)))
+        ax, ay, az = A[k]
+        fn = math.sqrt(ax * ax + ay * ay + az * az)
+        ex = ey = ez = 0.0
         if fn > 0 and abs(fn - gn) <= gate * gn:
-            e = np.cross(fa / fn, _rot_T(q, up))
-            b = b - ki * e * dt
-        Q[k] = q
-        B[k] = b
+            vx, vy, vz = _rot_T_s(q, ux, uy, uz)
+            ax, ay, az = ax / fn, ay / fn, az / fn
+            ex, ey, ez = ay * vz - az * vy, az * vx - ax * vz, ax * vy - ay * vx
+            bx, by, bz = bx - ki * ex * dt, by - ki * ey * dt, bz - ki * ez * dt
+        Q.append(q)
+        B.append((bx, by, bz))
+    Q, B = np.array(Q), np.array(B)
     ok = bool(np.isfinite(Q).all())
     return _finish("complementary", w, dt, Q, B, None, R_true, g, ok)
 
@@ -314,7 +317,7 @@ def attitude_ekf(gyro, accel, *, dt, q0=None, P0=None, gyro_noise=1e-3, accel_no
         fa = a[k]
         fn = math.sqrt(fa @ fa)
         if abs(fn - gn) <= gate * gn:
-            h = _rot_T(q, -g)
+            h = np.array(_rot_T_s(q, -g[0], -g[1], -g[2]))
             H = np.zeros((3, d))
             H[:, :3] = _skew(h)
             S = H @ P @ H.T + Rn
