@@ -99,16 +99,26 @@ def _rot_T_s(q, vx, vy, vz):
             vz + 2 * (w * cz + ux * cy - uy * cx))
 
 
-def _skew(v):
-    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+def _inv3(S):
+    """Inverse of a symmetric positive definite (3, 3) matrix by its adjugate."""
+    (a, b, c), (_, d, e), (_, _, f) = S.tolist()
+    A, B, C = d * f - e * e, c * e - b * f, b * e - c * d
+    det = a * A + b * B + c * C
+    return np.array([[A, B, C], [B, a * f - c * c, b * c - a * e],
+                     [C, b * c - a * e, a * d - b * b]]) / det
 
 
-def _exp3(w):
-    th = math.sqrt(w @ w)
-    K = _skew(w)
-    if th < 1e-8:
-        return np.eye(3) + K + 0.5 * K @ K
-    return np.eye(3) + math.sin(th) / th * K + (1 - math.cos(th)) / th**2 * K @ K
+def _exp3_s(x, y, z):
+    """exp3([x, y, z]) (Rodrigues, MR eq. 3.51) from scalars, (3, 3)."""
+    t2 = x * x + y * y + z * z
+    if t2 < 1e-16:
+        a, c = 1.0 - t2 / 6.0, 0.5 - t2 / 24.0
+    else:
+        th = math.sqrt(t2)
+        a, c = math.sin(th) / th, (1.0 - math.cos(th)) / t2
+    return np.array([[1 - c * (y * y + z * z), c * x * y - a * z, c * x * z + a * y],
+                     [c * x * y + a * z, 1 - c * (x * x + z * z), c * y * z - a * x],
+                     [c * x * z - a * y, c * y * z + a * x, 1 - c * (x * x + y * y)]])
 
 
 def _readings(gyro, accel, dt):
@@ -302,41 +312,47 @@ def attitude_ekf(gyro, accel, *, dt, q0=None, P0=None, gyro_noise=1e-3, accel_no
     B = np.empty((n, 3))
     Ps = np.empty((n, d, d))
     Qn = np.diag([sg * sg * dt] * 3 + [(sb or 0.0) ** 2 * dt] * (d - 3))
-    Rn = (sa * sa / dt) * np.eye(3)
+    r2 = sa * sa / dt                    # accelerometer noise variance per sample and axis
     F = np.eye(d)
     if d == 6:
         F[:3, 3:] = -dt * np.eye(3)
-    I = np.eye(d)
-    ok = True
+    hg = (-g).tolist()
+    W, A = w.tolist(), a.tolist()
+    bx = by = bz = 0.0
+    Q, B = [], []
+    Ps = np.empty((n, d, d))
     for k in range(n):
         if k:
-            wk = (w[k - 1] - b) * dt
-            q = _qnorm(_qmul(q, _qexp(*wk)))
-            F[:3, :3] = _exp3(wk).T
-            P = F @ P @ F.T + Qn
-        fa = a[k]
-        fn = math.sqrt(fa @ fa)
+            wx, wy, wz = W[k - 1]
+            wx, wy, wz = (wx - bx) * dt, (wy - by) * dt, (wz - bz) * dt
+            q = _qnorm(_qmul(q, _qexp(wx, wy, wz)))
+            F[:3, :3] = _exp3_s(-wx, -wy, -wz)          # exp3(ω dt)ᵀ
+            P = F @ P @ F.T
+            P += Qn
+        ax, ay, az = A[k]
+        fn = math.sqrt(ax * ax + ay * ay + az * az)
         if abs(fn - gn) <= gate * gn:
-            h = np.array(_rot_T_s(q, -g[0], -g[1], -g[2]))
-            H = np.zeros((3, d))
-            H[:, :3] = _skew(h)
-            S = H @ P @ H.T + Rn
-            K = np.linalg.solve(S, H @ P).T
-            dx = K @ (fa - h)
-            A = I - K @ H
-            P = A @ P @ A.T + K @ Rn @ K.T
-            q = _qnorm(_qmul(q, _qexp(*dx[:3])))
+            hx, hy, hz = _rot_T_s(q, *hg)
+            Hs = np.array([[0.0, -hz, hy], [hz, 0.0, -hx], [-hy, hx, 0.0]])
+            PH = P[:, :3] @ Hs.T                        # P Hᵀ, (d, 3)
+            S = Hs @ PH[:3]
+            S.flat[::4] += r2
+            K = PH @ _inv3(S)
+            dx = K @ np.array([ax - hx, ay - hy, az - hz])
+            P = P - K @ PH.T
+            P = 0.5 * (P + P.T)
+            q = _qnorm(_qmul(q, _qexp(dx[0], dx[1], dx[2])))
             if d == 6:
-                b = b + dx[3:]
-        if not (np.isfinite(P).all() and all(map(math.isfinite, q))):
-            ok = False
-            Q, B, Ps = Q[:k], B[:k], Ps[:k]
-            break
-        Q[k] = q
-        B[k] = b
+                bx, by, bz = bx + dx[3], by + dx[4], bz + dx[5]
+        Q.append(q)
+        B.append((bx, by, bz))
         Ps[k] = P
+    Q, B = np.array(Q), np.array(B)
+    good = np.isfinite(Ps).all(axis=(1, 2)) & np.isfinite(Q).all(axis=1)
+    ok = bool(good.all())
     if not ok:
-        R_true = None
+        m = int(np.argmin(good))
+        Q, B, Ps, R_true = Q[:m], B[:m], Ps[:m], None
     return _finish("ekf", w[:Q.shape[0]], dt, Q, B, Ps, R_true, g, ok)
 
 
