@@ -69,6 +69,9 @@ class AttitudeResult(Result):
 
 
 # ------------------------------------------------------------------------------ helpers
+_NAN4 = (math.nan,) * 4
+
+
 def _qmul(a, b):
     aw, ax, ay, az = a
     bw, bx, by, bz = b
@@ -79,6 +82,8 @@ def _qmul(a, b):
 def _qexp(x, y, z):
     """Quaternion of exp3([x, y, z])."""
     th = math.sqrt(x * x + y * y + z * z)
+    if not th < math.inf:                # inf or NaN: the filter diverged (AttitudeStatus)
+        return _NAN4
     if th < 1e-8:
         s = 0.5 - th * th / 48.0
         return (1.0 - th * th / 8.0, s * x, s * y, s * z)
@@ -88,6 +93,8 @@ def _qexp(x, y, z):
 
 def _qnorm(q):
     n = math.sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3])
+    if not 0.0 < n < math.inf:
+        return _NAN4
     return (q[0] / n, q[1] / n, q[2] / n, q[3] / n)
 
 
@@ -111,6 +118,8 @@ def _inv3(S):
 def _exp3_s(x, y, z):
     """exp3([x, y, z]) (Rodrigues, MR eq. 3.51) from scalars, (3, 3)."""
     t2 = x * x + y * y + z * z
+    if not t2 < math.inf:
+        return np.full((3, 3), math.nan)
     if t2 < 1e-16:
         a, c = 1.0 - t2 / 6.0, 0.5 - t2 / 24.0
     else:
@@ -209,12 +218,13 @@ def integrate_gyro(gyro, *, dt, q0=None) -> np.ndarray:
     rate constant over each step). Sequential: no batch axis."""
     w, _, dt = _readings(gyro, None, dt)
     q = _q0(q0)
-    out = np.empty((w.shape[0], 4))
-    out[0] = q
-    for k in range(1, w.shape[0]):
-        x, y, z = w[k - 1] * dt
-        q = _qnorm(_qmul(q, _qexp(x, y, z)))
-        out[k] = q
+    out = [q]
+    for x, y, z in w[:-1].tolist():
+        q = _qnorm(_qmul(q, _qexp(x * dt, y * dt, z * dt)))
+        out.append(q)
+    out = np.array(out)
+    if not np.isfinite(out[-1]).all():
+        raise InvalidInputError("gyro × dt overflows: the rates or dt are too large to integrate")
     return out
 
 
@@ -311,17 +321,29 @@ def attitude_ekf(gyro, accel, *, dt, q0=None, P0=None, gyro_noise=1e-3, accel_no
     Q = np.empty((n, 4))
     B = np.empty((n, 3))
     Ps = np.empty((n, d, d))
-    Qn = np.diag([sg * sg * dt] * 3 + [(sb or 0.0) ** 2 * dt] * (d - 3))
+    Qn = np.diag([sg * sg * dt] * 3 + [(sb or 0.0) * (sb or 0.0) * dt] * (d - 3))
     r2 = sa * sa / dt                    # accelerometer noise variance per sample and axis
     F = np.eye(d)
     if d == 6:
         F[:3, 3:] = -dt * np.eye(3)
     hg = (-g).tolist()
     W, A = w.tolist(), a.tolist()
+    Ps = np.empty((n, d, d))
+    with np.errstate(all="ignore"):      # an overflow shows as DIVERGED, not as warnings
+        Q, B = _ekf_loop(W, A, q, P, F, Qn, r2, hg, gn, gate, dt, d, Ps)
+    good = np.isfinite(Ps).all(axis=(1, 2)) & np.isfinite(Q).all(axis=1)
+    ok = bool(good.all())
+    if not ok:
+        m = int(np.argmin(good))
+        Q, B, Ps, R_true = Q[:m], B[:m], Ps[:m], None
+    return _finish("ekf", w[:Q.shape[0]], dt, Q, B, Ps, R_true, g, ok)
+
+
+def _ekf_loop(W, A, q, P, F, Qn, r2, hg, gn, gate, dt, d, Ps):
+    """The filter's recursion over the samples (see :func:`attitude_ekf`); fills Ps."""
     bx = by = bz = 0.0
     Q, B = [], []
-    Ps = np.empty((n, d, d))
-    for k in range(n):
+    for k in range(len(W)):
         if k:
             wx, wy, wz = W[k - 1]
             wx, wy, wz = (wx - bx) * dt, (wy - by) * dt, (wz - bz) * dt
@@ -347,13 +369,7 @@ def attitude_ekf(gyro, accel, *, dt, q0=None, P0=None, gyro_noise=1e-3, accel_no
         Q.append(q)
         B.append((bx, by, bz))
         Ps[k] = P
-    Q, B = np.array(Q), np.array(B)
-    good = np.isfinite(Ps).all(axis=(1, 2)) & np.isfinite(Q).all(axis=1)
-    ok = bool(good.all())
-    if not ok:
-        m = int(np.argmin(good))
-        Q, B, Ps, R_true = Q[:m], B[:m], Ps[:m], None
-    return _finish("ekf", w[:Q.shape[0]], dt, Q, B, Ps, R_true, g, ok)
+    return np.array(Q), np.array(B)
 
 
 def plot_attitude_error(*results, ax=None, labels=None):

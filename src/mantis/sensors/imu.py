@@ -80,7 +80,7 @@ def _run(robot, q, qd, qdd, frame, T_frame_sensor, gravity):
         _not_robot(robot)
     f = robot._ee_index if frame is None else robot.frame_index(frame)
     X = _sensor_pose(T_frame_sensor)
-    g = gravity_vector(gravity)
+    g = np.array(gravity_vector(gravity))     # writable: one compiled signature
     single, lead, q, qd, qdd = states(robot, q, qd, qdd)
     if single:
         q, qd, qdd = (np.ascontiguousarray(a).reshape(1, -1) if a.size else a.reshape(1, 0)
@@ -292,9 +292,10 @@ def simulate_imu_trajectory(robot, trajectory, frame=None, *, rate=1000.0, T_fra
                                 f"got {type(trajectory).__name__}")
     rate = positive(rate, "rate")
     T = float(trajectory.duration)
-    n = int(np.floor(T * rate + 1e-9)) + 1
-    if n > 10**8:
-        raise InvalidInputError(f"rate × duration gives {n} samples (more than 1e8)")
+    m = T * rate
+    if not m <= 1e8:
+        raise InvalidInputError(f"rate × duration = {m:g} samples: more than 1e8")
+    n = int(np.floor(m + 1e-9)) + 1
     q, qd, qdd = trajectory.sample(np.arange(n) / rate)
     return simulate_imu(robot, q, qd, qdd, frame, dt=1.0 / rate, T_frame_sensor=T_frame_sensor,
                         gravity=gravity, accel_errors=accel_errors, gyro_errors=gyro_errors,
