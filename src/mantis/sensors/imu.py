@@ -23,7 +23,7 @@ import numpy as np
 
 from .._kernels import sensors as _k
 from .._result import Result, Status
-from .._validate import NONFINITE, as_float, fail, positive, rng
+from .._validate import NONFINITE, as_float, fail, positive, rng, to_float
 from ..dynamics._bodies import gravity_vector, states
 from ..errors import InvalidInputError, ShapeError
 from ..kinematics.forward import _bad
@@ -141,7 +141,9 @@ def angular_rate(robot, q, qd, frame=None, *, T_frame_sensor=None) -> np.ndarray
 
 # ------------------------------------------------------------------------------ sensor errors
 def _triad(x, name, *, zero=True):
-    a = as_float(x, name, ()) if np.ndim(x) == 0 else as_float(x, name, (3,))
+    if x is None:
+        raise InvalidInputError(f"{name} must be a number or a (3,) array, got None")
+    a = to_float(x, name)
     if a.shape not in ((), (3,)):
         raise ShapeError(name, "() or (3,)", a.shape)
     if not np.isfinite(a).all():
