@@ -212,8 +212,9 @@ class SensorErrors:
         walk = np.zeros((N, 3))
         if N > 1 and self.bias_walk.any():
             walk[1:] = np.cumsum(g.standard_normal((N - 1, 3)) * (self.bias_walk * np.sqrt(dt)), axis=0)
-        b = self.bias + walk
-        y = x @ self.gain.T + b
+        b = walk + self.bias
+        y = x @ self.gain.T if (self.scale.any() or self.misalignment.any()) else x.copy()
+        y += b
         if self.noise_density.any():
             y += g.standard_normal((N, 3)) * (self.noise_density / np.sqrt(dt))
         clipped = bool(np.isfinite(self.range) and (np.abs(y) > self.range).any())
