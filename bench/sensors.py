@@ -38,6 +38,17 @@ def erd(rel):
     raise SystemExit(f"example-robot-data not found ({rel})")
 
 
+def cpu_time(fn, repeat):
+    """Best CPU time of this process for one call (time.process_time: excludes the time the
+    process waited for a core on a shared machine)."""
+    best = float("inf")
+    for _ in range(repeat):
+        t = time.process_time()
+        fn()
+        best = min(best, time.process_time() - t)
+    return best
+
+
 def main():
     path = erd("panda_description/urdf/panda.urdf")
     frame = "panda_hand_tcp"
@@ -97,6 +108,8 @@ def main():
     t_sig = per_call(mantis_signals, number=1, repeat=40)   # best of many: shared machines
     t_sim = per_call(mantis_sim, number=1, repeat=40)
     t_pin = per_call(pinocchio_loop, number=1, repeat=3)
+    c_sig, c_sim = cpu_time(mantis_signals, 40), cpu_time(mantis_sim, 40)
+    c_pin = cpu_time(pinocchio_loop, 3)
     rows = [["imu_signals (ideal, with the term split)", fmt(t_sig), f"{t_pin / t_sig:6.1f}×"],
             ["simulate_imu (+ noise, bias walk, scale, misalignment)", fmt(t_sim),
              f"{t_pin / t_sim:6.1f}×"],
@@ -104,7 +117,10 @@ def main():
     print(f"IMU synthesis, Panda ({robot.nq} q, frame {frame} + sensor offset), "
           f"{N} samples = {duration:g} s at {rate:g} Hz")
     print(table(rows, ["", "time", "speed-up vs Pinocchio"]))
-    print(f"target ≤ 10 ms: imu_signals {t_sig * 1e3:.2f} ms, simulate_imu {t_sim * 1e3:.2f} ms")
+    print(f"target ≤ 10 ms: imu_signals {t_sig * 1e3:.2f} ms, simulate_imu {t_sim * 1e3:.2f} ms "
+          f"(wall); CPU time of this process (robust to a loaded machine): imu_signals "
+          f"{c_sig * 1e3:.2f} ms, simulate_imu {c_sim * 1e3:.2f} ms, Pinocchio loop "
+          f"{c_pin * 1e3:.1f} ms ({c_pin / c_sig:.1f}×, {c_pin / c_sim:.1f}×)")
     print(f"first call (compile or cache load): imu_signals {c1:.2f} s, simulate_imu {c2:.2f} s")
     print(f"agreement with Pinocchio: specific force {err_f:.2e} m/s², angular rate "
           f"{err_w:.2e} rad/s")
