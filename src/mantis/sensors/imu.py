@@ -71,7 +71,7 @@ def _sensor_pose(T):
     if not is_so3(X[:3, :3], tol=1e-6) or not np.allclose(X[3], [0, 0, 0, 1], atol=1e-9):
         raise InvalidInputError("T_frame_sensor is not a homogeneous transform (rotation block "
                                 "not orthonormal or last row ≠ [0, 0, 0, 1])")
-    return np.ascontiguousarray(X)
+    return np.array(X, order="C")
 
 
 def _run(robot, q, qd, qdd, frame, T_frame_sensor, gravity):
@@ -83,8 +83,10 @@ def _run(robot, q, qd, qdd, frame, T_frame_sensor, gravity):
     g = np.array(gravity_vector(gravity))     # writable: one compiled signature
     single, lead, q, qd, qdd = states(robot, q, qd, qdd)
     if single:
-        q, qd, qdd = (np.ascontiguousarray(a).reshape(1, -1) if a.size else a.reshape(1, 0)
-                      for a in (q, qd, qdd))
+        q, qd, qdd = (a.reshape(1, a.size) for a in (q, qd, qdd))
+    # one compiled signature: C-contiguous, writable (a broadcast view is read-only)
+    q, qd, qdd = (a if a.flags.writeable and a.flags.c_contiguous else np.array(a, order="C")
+                  for a in (q, qd, qdd))
     N = q.shape[0]
     R = np.empty((N, 3, 3))
     P = np.empty((N, 3))
