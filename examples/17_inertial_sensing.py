@@ -1,4 +1,4 @@
-"""Inertial sensing (Corke 3.4; ETH 2.7): an IMU on the Panda's flange, and attitude filters.
+"""Inertial sensing (Corke 3.4; MR 5.1): an IMU on the Panda's flange, and attitude filters.
 
 The accelerometer and gyroscope signals along a joint trajectory are checked against finite
 differences of forward kinematics (second differences of the sensor position, the log of

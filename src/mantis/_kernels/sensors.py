@@ -1,10 +1,10 @@
-"""Kernel for an inertial measurement unit on a robot (ETH 2.7; Corke 3.4): one pass per sample.
+"""Kernel for an inertial measurement unit on a robot (Corke 3.4; MR 5.1): one pass per sample.
 
 Walking the frame's chain root first, each moving node c adds its space-Jacobian column(s)
 J_c (``jacobian.add_columns``) to the space twist V = Σ J_c q̇_c and two parts of the space
 acceleration V̇ = Σ J_c q̈_c + Σ ad_{V_{c−1}} J_c q̇_c (MR 8.1: J̇_c = ad_{V_{c−1}} J_c, with
 V_{c−1} the twist of the link before joint c, as in ``jacobian.jac_dot_path``). The point p of the
-sensor then has the classical acceleration (ETH 2.7, ``a = J q̈ + J̇ q̇``)
+sensor then has the classical acceleration (MR 5.1, 8.1: ``a = J q̈ + J̇ q̇``)
 
     tangential   a_t = v̇_t + α_t × p                   (the J q̈ part)
     velocity     a_v = v̇_v + α_v × p + ω × (v + ω × p)  (the J̇ q̇ part)

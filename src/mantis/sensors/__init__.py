@@ -1,4 +1,4 @@
-"""Inertial sensing (Corke 3.4; ETH 2.7): accelerometer and gyroscope models at any robot frame
+"""Inertial sensing (Corke 3.4; MR 5.1): accelerometer and gyroscope models at any robot frame
 along a joint trajectory (:mod:`.imu`), and attitude from their readings (:mod:`.attitude`):
 gyro integration, Mahony's complementary filter (Mahony 2008) and a multiplicative EKF
 (Markley 2003)."""

@@ -230,7 +230,7 @@ def integrate_gyro(gyro, *, dt, q0=None) -> np.ndarray:
 
 def complementary_filter(gyro, accel, *, dt, q0=None, kp=1.0, ki=0.0, gravity=None,
                          accel_gate=None, R_true=None) -> AttitudeResult:
-    """Mahony's explicit complementary filter (Mahony 2008, eq. 32; Corke 3.4.4) on gyro and
+    """Mahony's explicit complementary filter (Mahony 2008; Corke 3.4.4) on gyro and
     accelerometer readings (N, 3) sampled every ``dt`` s.
 
     Correction e = â × v̂ between the measured up direction â = f/|f| and the predicted one

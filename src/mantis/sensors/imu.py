@@ -1,4 +1,4 @@
-"""Accelerometer and gyroscope on a robot frame along a joint trajectory (Corke 3.4; ETH 2.7).
+"""Accelerometer and gyroscope on a robot frame along a joint trajectory (Corke 3.4; MR 5.1).
 
 An IMU rigidly mounted at pose ``T_frame_sensor`` in a robot frame measures, in its own axes,
 
@@ -103,7 +103,7 @@ def _run(robot, q, qd, qdd, frame, T_frame_sensor, gravity):
 
 
 def imu_signals(robot, q, qd, qdd, frame=None, *, T_frame_sensor=None, gravity=None) -> IMUSignals:
-    """Ideal gyroscope and accelerometer signals of an IMU on ``frame`` (Corke 3.4; ETH 2.7).
+    """Ideal gyroscope and accelerometer signals of an IMU on ``frame`` (Corke 3.4; MR 5.1).
 
     q (nq,) or (..., nq), qd and qdd (nv,) or (..., nv), broadcast on leading axes (one compiled
     call for the batch). ``frame`` defaults to ``robot.ee``; ``T_frame_sensor`` (4, 4) is the
@@ -267,7 +267,7 @@ def _errors(e, name):
 
 def simulate_imu(robot, q, qd, qdd, frame=None, *, dt, T_frame_sensor=None, gravity=None,
                  accel_errors=None, gyro_errors=None, seed=None) -> IMUData:
-    """Simulate an IMU on ``frame`` along sampled joint states (Corke 3.4; ETH 2.7).
+    """Simulate an IMU on ``frame`` along sampled joint states (Corke 3.4; MR 5.1).
 
     q (N, nq), qd and qdd (N, nv) are the states at t_k = k ``dt``. The true signals come from
     :func:`imu_signals` (one compiled call); ``accel_errors`` and ``gyro_errors`` are
