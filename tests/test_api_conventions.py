@@ -24,9 +24,7 @@ from mantis._result import IntStatus, Result, Status
 
 PACKAGES = ["spatial", "model", "kinematics", "kinematics.inverse", "dynamics", "trajectory",
             "control", "planning", "mechanisms", "viz",
-            "vision",
-            "uncertainty",
-            ]
+            "vision", "uncertainty", "sensors"]
 
 # Data arguments that the API contract (DESIGN.md) lists positionally although they have a
 # default: they are data, not options.
@@ -40,7 +38,8 @@ _BOOK = re.compile(r"\b(MR|ETH|Siciliano|Featherstone|Khatib|Lynch|LaValle|Park|
                    r"Spong|Choset|Sugihara|Kuffner|Karaman|Dubins|Reeds|Carpentier|Paden|Kahan|"
                    r"Pieper|Zhang|Tsai|Ogata|Kalman|Anderson|Kautsky|Franklin|Van Dooren|"
                    r"Hartley|Zisserman|Lenz|Martin|"
-                   r"Fiorini|Lozano|Erdmann|Latombe)\b")
+                   r"Fiorini|Lozano|Erdmann|Latombe|Mahony|Markley|Harris|Duda|Lowe|Chaumette|"
+                   r"Sutton|Thrun|Kaelbling|Pineau|Spaan|Cassandra|Puterman|Bellman)\b")
 _SHAPE = re.compile(r"\((?:\.\.\.|\d+|[A-Za-z]{1,3})'?\s*(?:[,)]|or\b)|\d\s*×\s*\d|\b[Ss]hapes?\b")
 
 
