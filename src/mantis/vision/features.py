@@ -136,12 +136,21 @@ def harris(image, *, k=0.04, block=3, sigma=None, aperture=3, border="mirror"):
     return A * B - C * C - k * tr * tr
 
 
-def _parabola(m, c, p):
-    """Vertex offset in (−0.5, 0.5) of the parabola through (−1, m), (0, c), (1, p)."""
-    den = m - 2.0 * c + p
+def _vertex(R, rows, cols):
+    """Offsets (N, 2) [du, dv] ∈ [−0.5, 0.5]² of the vertex of the quadratic through each
+    peak's 3 × 3 neighbourhood (central differences: d = −H⁻¹ g); per axis where H is not
+    negative definite."""
+    at = lambda dv, du: R[rows + dv, cols + du]  # noqa: E731
+    c = at(0, 0)
+    gu, gv = 0.5 * (at(0, 1) - at(0, -1)), 0.5 * (at(1, 0) - at(-1, 0))
+    huu, hvv = at(0, 1) - 2 * c + at(0, -1), at(1, 0) - 2 * c + at(-1, 0)
+    huv = 0.25 * (at(1, 1) - at(1, -1) - at(-1, 1) + at(-1, -1))
+    det = huu * hvv - huv * huv
+    full = (huu < 0) & (det > 0)
     with np.errstate(divide="ignore", invalid="ignore"):
-        d = np.where(den < 0, 0.5 * (m - p) / den, 0.0)
-    return np.clip(d, -0.5, 0.5)
+        du = np.where(full, (huv * gv - hvv * gu) / det, np.where(huu < 0, -gu / huu, 0.0))
+        dv = np.where(full, (huv * gu - huu * gv) / det, np.where(hvv < 0, -gv / hvv, 0.0))
+    return np.clip(np.stack([du, dv], axis=1), -0.5, 0.5)
 
 
 def peaks(R, *, min_distance=1, threshold=0.01, num=None, subpixel=True):
@@ -149,7 +158,7 @@ def peaks(R, *, min_distance=1, threshold=0.01, num=None, subpixel=True):
 
     A peak is the largest value in its (2 min_distance + 1)² window, above ``threshold`` × max R
     and > 0, at least one pixel from the border; a plateau of equal maxima counts once.
-    ``subpixel`` fits a parabola through each peak and its neighbours along u and along v.
+    ``subpixel`` moves each peak to the vertex of the quadratic through its 3 × 3 neighbourhood.
     """
     from scipy import ndimage as ndi
     r = count(min_distance, "min_distance", 1, max(R.shape))
@@ -173,9 +182,7 @@ def peaks(R, *, min_distance=1, threshold=0.01, num=None, subpixel=True):
     rows, cols = rows[order], cols[order]
     uv = np.stack([cols, rows], axis=1).astype(np.float64)
     if sub:
-        c = R[rows, cols]
-        uv[:, 0] += _parabola(R[rows, cols - 1], c, R[rows, cols + 1])
-        uv[:, 1] += _parabola(R[rows - 1, cols], c, R[rows + 1, cols])
+        uv += _vertex(R, rows, cols)
     return uv
 
 
@@ -191,7 +198,8 @@ def harris_corners(image, *, num=None, min_distance=3, threshold=0.01, k=0.04, b
     threshold : keep responses above this fraction of the largest (and above 0: edges and
         flat areas have R ≤ 0).
     k, block, sigma, aperture, border : the response, as in :func:`harris`.
-    subpixel : refine each corner by a parabola through its neighbours (else integers).
+    subpixel : refine each corner to the vertex of the quadratic through its 3 × 3
+        neighbourhood (else integers).
 
     >>> img = np.zeros((20, 20)); img[5:15, 5:15] = 1.0
     >>> harris_corners(img, sigma=1.0).round(1).tolist()[:1]
@@ -224,7 +232,8 @@ class HoughTransform:
 
         A peak is the largest count in its window of ± ``min_distance`` ρ bins and ± ``min_angle``
         θ bins and has more than ``threshold`` × the largest count (and ≥ 1 vote); peaks are then
-        taken greedily by votes, dropping any inside the window of one already taken.
+        taken greedily by votes, dropping any inside the window of one already taken, where
+        (ρ, θ) and (−ρ, θ ± π) count as the same line.
         """
         from scipy import ndimage as ndi
         H = self.accumulator
@@ -240,14 +249,19 @@ class HoughTransform:
                                         cval=-1)) & (H > thr * top) & (H >= 1)
         ii, jj = np.nonzero(cand)
         order = np.argsort(-H[ii, jj], kind="stable")
-        ii, jj = ii[order], jj[order]
-        keep = np.ones(ii.size, dtype=bool)
-        for a in range(ii.size):       # over candidate peaks (few), never over pixels
+        rho, th = self.rhos[ii[order]], self.thetas[jj[order]]
+        res = self.rhos[1] - self.rhos[0]
+        step = np.median(np.abs(np.diff(self.thetas))) if self.thetas.size > 1 else 1.0
+        tr, tt = (dr + 0.5) * res, (da + 0.5) * step
+        keep = np.ones(rho.size, dtype=bool)
+        for a in range(rho.size):      # over candidate peaks (few), never over pixels
             if keep[a]:
-                near = (np.abs(ii[a + 1:] - ii[a]) <= dr) & (np.abs(jj[a + 1:] - jj[a]) <= da)
+                r, t = rho[a + 1:], th[a + 1:]
+                near = (np.abs(r - rho[a]) <= tr) & (np.abs(t - th[a]) <= tt)
+                # (ρ, θ) and (−ρ, θ ± π) are the same line: suppress across the wrap too
+                near |= (np.abs(r + rho[a]) <= tr) & (np.abs(np.abs(t - th[a]) - np.pi) <= tt)
                 keep[a + 1:] &= ~near
-        ii, jj = ii[keep][:num], jj[keep][:num]
-        return np.stack([self.rhos[ii], self.thetas[jj]], axis=1)
+        return np.stack([rho[keep], th[keep]], axis=1)[:num]
 
 
 def hough_transform(edges, *, thetas=None, rho_res=1.0):
