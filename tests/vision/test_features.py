@@ -96,12 +96,12 @@ def test_corners_of_rotated_squares(angle):
     assert np.all(inward > 0.8 * d.min(axis=1))          # displaced towards the centre
 
 
-@pytest.mark.parametrize("angle", [0.25, -0.5])
+@pytest.mark.parametrize("angle", [0.25, -0.5, 0.7])
 def test_corners_of_a_rotated_checkerboard_subpixel(angle):
-    """X-junctions are point-symmetric, so the Harris peak is the junction, to sub-pixel: the
-    response's flat top (a 2 × 2 plateau when the junction falls between pixels, as in
-    test_corners_of_a_checkerboard, exact there) limits the quadratic refinement to ~0.3 px
-    at off-grid positions (cv2.cornerSubPix is the tool for better)."""
+    """X-junctions are point-symmetric, so the Harris peak is the junction, to sub-pixel
+    (0.1 px here with a σ = 2 window). Known limit, not tested: an axis-aligned board whose
+    junctions fall off the pixel grid has a flat-topped response, refined only to ~0.5 px
+    (cv2.cornerSubPix is the tool for that); on the grid it is exact (the test above)."""
     c = np.array([45.2, 44.6])
     to_local, to_image = _rotated(c, angle)
 
@@ -112,9 +112,9 @@ def test_corners_of_a_rotated_checkerboard_subpixel(angle):
     img = _render(f)
     g = np.array([-12.0, 0.0, 12.0])
     truth = to_image(np.stack(np.meshgrid(g, g), -1).reshape(-1, 2))
-    uv = harris_corners(img, sigma=1.0, min_distance=4)
+    uv = harris_corners(img, sigma=2.0, min_distance=4)
     d = np.linalg.norm(truth[:, None] - uv[None], axis=-1).min(axis=1)
-    assert d.max() < 0.4
+    assert d.max() < 0.1
 
 
 def test_corner_options():
