@@ -20,6 +20,7 @@ from . import trajectory as trajectory
 from . import dynamics as dynamics
 from . import planning as planning
 from . import control as control
+from . import vision as vision
 from . import viz as viz
 from .model import library as models
 
@@ -169,3 +170,12 @@ from .control import (
     ErrorDynamics as ErrorDynamics, response_metrics as response_metrics,
     ResponseMetrics as ResponseMetrics, scaled_inertia as scaled_inertia,
     OperationalSpace as OperationalSpace, Impedance as Impedance)
+# mantis.vision — features and visual servoing (Corke ch. 12–15; Chaumette & Hutchinson 2006)
+from .vision import (
+    harris as harris, harris_corners as harris_corners, hough_transform as hough_transform,
+    hough_lines as hough_lines, HoughTransform as HoughTransform, sift as sift,
+    SIFTFeatures as SIFTFeatures, find_checkerboard as find_checkerboard,
+    CheckerboardResult as CheckerboardResult, CheckerboardStatus as CheckerboardStatus,
+    interaction_matrix as interaction_matrix, ibvs_law as ibvs_law, pbvs_law as pbvs_law,
+    camera_jacobian as camera_jacobian, camera_to_joint_velocity as camera_to_joint_velocity,
+    simulate_servo as simulate_servo, ServoResult as ServoResult, ServoStatus as ServoStatus)

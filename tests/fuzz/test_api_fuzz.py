@@ -56,6 +56,17 @@ T = mt.exp6([0.1, 0.2, 0.3, 1, 2, 3])
 SA = np.array([[0.0, 1, 0], [0, 0, 1], [-1, -2, -3]])   # a controllable, observable system
 SB, SC = np.array([[0.0], [0], [1]]), np.array([[1.0, 0, 0]])
 W3, V6, Q4 = np.array([0.1, -0.2, 0.3]), np.array([0.1, 0.2, 0.3, 1, 2, 3]), np.array([1., 0, 0, 0])
+IMG = np.zeros((16, 16))
+IMG[4:12, 5:11] = 1.0                                          # vision: a bright rectangle
+BOARD = np.pad(np.kron(np.indices((5, 5)).sum(0) % 2, np.ones((10, 10))), 10, constant_values=1.0)
+VK = np.array([[400.0, 0, 160], [0, 400.0, 120], [0, 0, 1]])   # vision: camera intrinsics
+
+
+def _points(c):
+    """Four points 0.5 m ahead of the UR5 camera at q = 0.2 (its flange, vision templates)."""
+    T5 = c["T5"]
+    return T5[:3, 3] + 0.5 * T5[:3, 2] + np.array([[-.05, -.05, 0], [.05, -.05, 0], [.05, .05, 0],
+                                                    [-.05, .05, 0]]) @ T5[:3, :3].T
 
 
 def _spatial():
@@ -177,6 +188,21 @@ TEMPLATES = {
     "kalman_predict": lambda c: ([[1.0, 0, 0], np.eye(3), SA, 0.1 * np.eye(3)],
                                  {"B": SB, "u": [1.0]}),
     "kalman_update": lambda c: ([[1.0, 0, 0], np.eye(3), [0.5], SC, [[0.1]]], {}),
+    # vision — features and visual servoing (an image with a square, a board, a UR5 camera)
+    "harris": lambda c: ([IMG], {"k": 0.04, "block": 3}),
+    "harris_corners": lambda c: ([IMG], {"num": 4, "sigma": 1.0}),
+    "hough_transform": lambda c: ([IMG > 0.5], {"rho_res": 1.0}),
+    "hough_lines": lambda c: ([IMG > 0.5], {"num": 2}),
+    "sift": lambda c: ([BOARD], {"n_features": 10}),
+    "find_checkerboard": lambda c: ([BOARD, (4, 4)], {}),
+    "interaction_matrix": lambda c: ([[[0.1, -0.2], [0.0, 0.3]], [1.5, 2.0]], {}),
+    "ibvs_law": lambda c: ([[[0.1, -0.2], [0.0, 0.3]], [[0.0, 0.0], [0.1, 0.1]], [1.5, 2.0]],
+                           {"gain": 0.5}),
+    "pbvs_law": lambda c: ([T], {"gain": 0.5}),
+    "camera_jacobian": lambda c: ([c["ur5"], np.full(6, .2), T], {}),
+    "camera_to_joint_velocity": lambda c: ([c["ur5"], np.full(6, .2), T, V6], {"damping": 1e-3}),
+    "simulate_servo": lambda c: ([c["ur5"], np.full(6, .2) + 0.02, VK, np.eye(4), _points(c),
+                                  c["T5"]], {"gain": 1.0, "dt": 0.1, "steps": 60, "tol": 0.1}),
 }
 
 # A first call compiles its kernels (on a cold cache under CI load a dynamics kernel for an

@@ -217,10 +217,9 @@ def test_bad_input(scene):
             simulate_servo(r, qr, K, T_F_C, P, uv, **kw)
     with pytest.raises(InvalidInputError):
         simulate_servo("panda", qr, K, T_F_C, P, uv)
-    fb = mt.Robot.from_urdf(mt.models.path("planar2r") if hasattr(mt.models, "path") else
-                            '<robot name="b"><link name="a"/></robot>', floating_base=True)
-    with pytest.raises(ModelError):
-        camera_jacobian(fb, np.r_[0, 0, 0, 1.0, 0, 0, 0, np.zeros(fb.nq - 7)], np.eye(4))
+    fb = mt.Robot.from_urdf('<robot name="b"><link name="a"/></robot>', floating_base=True)
+    with pytest.raises(ModelError):                           # nq = 7 ≠ nv = 6
+        camera_jacobian(fb, [0, 0, 0, 1.0, 0, 0, 0], np.eye(4))
     with pytest.raises(InvalidInputError):
         interaction_matrix([0.1, 0.2], -1.0)
     with pytest.raises(ShapeError):

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._result import Result, Status
-from .._validate import count, flag, positive, real
+from .._validate import count, flag, floats, positive, real
 from ..errors import InvalidInputError, MantisError, ShapeError
 
 __all__ = ["harris", "harris_corners", "hough_transform", "hough_lines", "HoughTransform",
@@ -72,7 +72,7 @@ def as_image(image, name: str = "image") -> np.ndarray:
 
 
 def _border(border):
-    if border not in _BORDERS:
+    if not isinstance(border, str) or border not in _BORDERS:
         raise InvalidInputError(f"border must be one of {_BORDERS}, got {border!r}")
     return border
 
@@ -109,6 +109,9 @@ def structure_tensor(image, *, block=3, sigma=None, aperture=3, border="mirror")
         window = lambda x: ndi.uniform_filter(x, block, mode=mode)  # noqa: E731
     else:
         sigma = positive(sigma, "sigma")
+        if sigma > max(img.shape):
+            raise InvalidInputError(f"sigma must be at most the image size {max(img.shape)}, "
+                                    f"got {sigma:g}")
         window = lambda x: ndi.gaussian_filter(x, sigma, mode=mode)  # noqa: E731
     return window(Iu * Iu), window(Iv * Iv), window(Iu * Iv)
 
@@ -133,7 +136,12 @@ def harris(image, *, k=0.04, block=3, sigma=None, aperture=3, border="mirror"):
         raise InvalidInputError(f"k must be in [0, 0.25) (typically 0.04–0.06), got {k:g}")
     A, B, C = structure_tensor(image, block=block, sigma=sigma, aperture=aperture, border=border)
     tr = A + B
-    return A * B - C * C - k * tr * tr
+    with np.errstate(over="ignore", invalid="ignore"):
+        R = A * B - C * C - k * tr * tr
+    if not np.isfinite(R).all():
+        raise InvalidInputError("image values are too large: the Harris response overflows "
+                                "(scale the image to [0, 1])")
+    return R
 
 
 def _vertex(R, rows, cols):
@@ -276,13 +284,15 @@ def hough_transform(edges, *, thetas=None, rho_res=1.0):
     if thetas is None:
         th = np.linspace(-np.pi / 2, np.pi / 2, 180, endpoint=False)
     else:
-        th = np.asarray(thetas, dtype=np.float64) if not isinstance(thetas, (str, dict)) else None
-        if th is None or th.ndim != 1 or th.size == 0:
-            raise ShapeError("thetas", "(n_theta,) with n_theta ≥ 1",
-                             np.shape(thetas) if th is None else th.shape)
+        th = floats(thetas, "thetas")
+        if th.ndim != 1 or th.size == 0:
+            raise ShapeError("thetas", "(n_theta,) with n_theta ≥ 1", th.shape)
         if not np.isfinite(th).all():
             raise InvalidInputError("thetas contains NaN or inf")
     res = positive(rho_res, "rho_res")
+    if np.hypot(*e.shape) / res * th.size > 2.5e7:
+        raise InvalidInputError(f"rho_res = {res:g} with {th.size} angles makes an accumulator "
+                                "of more than 5e7 bins: use a coarser rho_res or fewer thetas")
     off = int(np.ceil(np.hypot(*e.shape) / res))
     v, u = np.nonzero(e)
     n_rho, n_th = 2 * off + 1, th.size
@@ -360,6 +370,8 @@ def sift(image, *, n_features=0, contrast_threshold=0.04, edge_threshold=10.0, s
     ct = positive(contrast_threshold, "contrast_threshold", zero=True)
     et = positive(edge_threshold, "edge_threshold")
     sg = positive(sigma, "sigma")
+    if sg > 10.0:                # OpenCV would build an image-sized blur and never return
+        raise InvalidInputError(f"sigma must be in (0, 10] (OpenCV's default is 1.6), got {sg:g}")
     det = cv2.SIFT_create(nfeatures=n, contrastThreshold=ct, edgeThreshold=et, sigma=sg)
     kps, des = det.detectAndCompute(img, None)
     if des is None:

@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._result import Result, Status
-from .._validate import as_float, count, positive, to_float
+from .._validate import as_float, count, positive, real, to_float
 from ..errors import InvalidInputError, ModelError, ShapeError
 from ..kinematics.forward import fk
 from ..kinematics.inverse.differential import pseudo_inverse
@@ -46,8 +46,9 @@ _L_CHOICES = ("current", "desired", "mean")
 def intrinsics(camera):
     """(K (3, 3), width or None, height or None) of a camera object or a K matrix."""
     if all(hasattr(camera, a) for a in ("fx", "fy", "cx", "cy")):
-        fx, fy, cx, cy = (float(getattr(camera, a)) for a in ("fx", "fy", "cx", "cy"))
-        K = np.array([[fx, float(getattr(camera, "skew", 0.0) or 0.0), cx], [0, fy, cy],
+        fx, fy, cx, cy = (real(getattr(camera, a), f"camera.{a}") for a in ("fx", "fy", "cx", "cy"))
+        sk = getattr(camera, "skew", 0.0)
+        K = np.array([[fx, 0.0 if sk is None else real(sk, "camera.skew"), cx], [0, fy, cy],
                       [0, 0, 1.0]])
         w, h = getattr(camera, "width", None), getattr(camera, "height", None)
     else:
@@ -139,7 +140,7 @@ def ibvs_law(s, s_star, Z, *, gain=0.5, L="current", Z_star=None, damping=0.0):
     if ss.shape != s.shape:
         raise ShapeError("s_star", str(s.shape), ss.shape)
     lam = _gain(gain)
-    if L not in _L_CHOICES:
+    if not isinstance(L, str) or L not in _L_CHOICES:
         raise InvalidInputError(f"L must be one of {_L_CHOICES}, got {L!r}")
     if L != "current" and Z_star is None:
         raise InvalidInputError(f'L="{L}" needs the desired depths Z_star')
@@ -284,6 +285,16 @@ def _view(K, T_W_C, P_W):
     return uv, xy, Z
 
 
+def _inside(uv, w, h):
+    """Every pixel inside [−½, w − ½) × [−½, h − ½) (no bound where w or h is None)."""
+    ok = np.isfinite(uv).all()
+    if w is not None:
+        ok = ok and bool(((uv[:, 0] >= -0.5) & (uv[:, 0] < w - 0.5)).all())
+    if h is not None:
+        ok = ok and bool(((uv[:, 1] >= -0.5) & (uv[:, 1] < h - 0.5)).all())
+    return ok
+
+
 def simulate_servo(robot, q0, camera, T_F_C, points, desired, *, law="ibvs", L="current",
                    gain=0.5, dt=0.05, steps=400, frame=None, damping=1e-3, tol=1e-2, Z_star=None,
                    width=None, height=None):
@@ -323,13 +334,13 @@ def simulate_servo(robot, q0, camera, T_F_C, points, desired, *, law="ibvs", L="
         raise ShapeError("points", "(N, 3) with N ≥ 1", P.shape)
     if not np.isfinite(P).all():
         raise InvalidInputError("points contains NaN or inf")
-    if law not in ("ibvs", "pbvs"):
+    if not isinstance(law, str) or law not in ("ibvs", "pbvs"):
         raise InvalidInputError(f'law must be "ibvs" or "pbvs", got {law!r}')
     lam, dt = _gain(gain), positive(dt, "dt")
     steps = count(steps, "steps", 0, 10**7)
     tol = positive(tol, "tol")
     damping = positive(damping, "damping", zero=True)
-    if L not in _L_CHOICES:
+    if not isinstance(L, str) or L not in _L_CHOICES:
         raise InvalidInputError(f"L must be one of {_L_CHOICES}, got {L!r}")
     d = to_float(desired, "desired")
     T_W_Cs = None
@@ -366,8 +377,7 @@ def simulate_servo(robot, q0, camera, T_F_C, points, desired, *, law="ibvs", L="
         uvs.append(uv)
         err = float(np.max(np.linalg.norm(uv - uv_s, axis=1))) if (Z > 0).all() else np.inf
         errs.append(err)
-        if not (Z > 1e-9).all() or (w is not None and not ((uv[:, 0] >= -0.5) & (uv[:, 0] < w - 0.5)).all()) \
-                or (h is not None and not ((uv[:, 1] >= -0.5) & (uv[:, 1] < h - 0.5)).all()):
+        if not (Z > 1e-9).all() or not _inside(uv, w, h):
             status = ServoStatus.LOST_FEATURES
             break
         if not np.isfinite(err) or err > 100.0 * max(errs[0], tol):
