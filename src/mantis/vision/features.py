@@ -370,10 +370,14 @@ def sift(image, *, n_features=0, contrast_threshold=0.04, edge_threshold=10.0, s
     ct = positive(contrast_threshold, "contrast_threshold", zero=True)
     et = positive(edge_threshold, "edge_threshold")
     sg = positive(sigma, "sigma")
-    if sg > 10.0:                # OpenCV would build an image-sized blur and never return
-        raise InvalidInputError(f"sigma must be in (0, 10] (OpenCV's default is 1.6), got {sg:g}")
-    det = cv2.SIFT_create(nfeatures=n, contrastThreshold=ct, edgeThreshold=et, sigma=sg)
-    kps, des = det.detectAndCompute(img, None)
+    if not 0.1 <= sg <= 10.0:    # beyond: OpenCV asserts, or blurs for ever
+        raise InvalidInputError(f"sigma must be in [0.1, 10] (OpenCV's default is 1.6), "
+                                f"got {sg:g}")
+    try:
+        det = cv2.SIFT_create(nfeatures=n, contrastThreshold=ct, edgeThreshold=et, sigma=sg)
+        kps, des = det.detectAndCompute(img, None)
+    except cv2.error as e:
+        raise InvalidInputError(f"OpenCV's SIFT rejected the input: {str(e).strip()[-120:]}") from None
     if des is None:
         des = np.zeros((0, 128), dtype=np.float32)
     return SIFTFeatures(np.array([k.pt for k in kps], dtype=np.float64).reshape(-1, 2),
@@ -412,8 +416,12 @@ def find_checkerboard(image, pattern, *, subpixel=True):
     """
     cv2 = _cv2("find_checkerboard")
     img = _uint8(image)
-    if (isinstance(pattern, (str, bytes)) or np.ndim(pattern) != 1 or len(pattern) != 2):
-        raise ShapeError("pattern", "(2,) = (columns, rows) of inner corners", np.shape(pattern))
+    try:
+        shape = () if isinstance(pattern, (str, bytes, dict)) else np.shape(pattern)
+    except ValueError:                          # ragged nesting
+        shape = (len(pattern),)
+    if shape != (2,):
+        raise ShapeError("pattern", "(2,) = (columns, rows) of inner corners", shape)
     pat = (count(pattern[0], "pattern[0]", 2, 1000), count(pattern[1], "pattern[1]", 2, 1000))
     sub = flag(subpixel, "subpixel")
     ok, c = cv2.findChessboardCorners(img, pat, flags=cv2.CALIB_CB_ADAPTIVE_THRESH
