@@ -184,8 +184,9 @@ def peaks(R, *, min_distance=1, threshold=0.01, num=None, subpixel=True):
     labels, n = ndi.label(cand, structure=np.ones((3, 3)))
     if n == 0:
         return np.zeros((0, 2))
-    pos = np.array(ndi.maximum_position(R, labels, np.arange(1, n + 1)), dtype=np.intp)
-    rows, cols = pos[:, 0], pos[:, 1]
+    flat = np.flatnonzero(labels)           # adjacent maxima are equal: keep each plateau's first
+    _, first = np.unique(labels.ravel()[flat], return_index=True)
+    rows, cols = np.divmod(flat[first], R.shape[1])
     order = np.argsort(-R[rows, cols], kind="stable")[:num]
     rows, cols = rows[order], cols[order]
     uv = np.stack([cols, rows], axis=1).astype(np.float64)
