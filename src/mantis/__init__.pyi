@@ -216,3 +216,12 @@ from .sensors import (
     complementary_filter as complementary_filter, attitude_ekf as attitude_ekf,
     attitude_errors as attitude_errors, plot_attitude_error as plot_attitude_error,
     AttitudeResult as AttitudeResult, AttitudeStatus as AttitudeStatus)
+# mantis.vision — features and visual servoing (Corke ch. 12–15; Chaumette & Hutchinson 2006)
+from .vision import (
+    harris as harris, harris_corners as harris_corners, hough_transform as hough_transform,
+    hough_lines as hough_lines, HoughTransform as HoughTransform, sift as sift,
+    SIFTFeatures as SIFTFeatures, find_checkerboard as find_checkerboard,
+    CheckerboardResult as CheckerboardResult, CheckerboardStatus as CheckerboardStatus,
+    interaction_matrix as interaction_matrix, ibvs_law as ibvs_law, pbvs_law as pbvs_law,
+    camera_jacobian as camera_jacobian, camera_to_joint_velocity as camera_to_joint_velocity,
+    simulate_servo as simulate_servo, ServoResult as ServoResult, ServoStatus as ServoStatus)
