@@ -23,7 +23,8 @@ import mantis as mt
 from mantis._result import IntStatus, Result, Status
 
 PACKAGES = ["spatial", "model", "kinematics", "kinematics.inverse", "dynamics", "trajectory",
-            "control", "planning", "mechanisms", "viz"]
+            "control", "planning", "mechanisms", "viz",
+            "uncertainty"]  # MDPs and POMDPs
 
 # Data arguments that the API contract (DESIGN.md) lists positionally although they have a
 # default: they are data, not options.
@@ -34,7 +35,8 @@ _POSITIONAL = {"frame", "q0", "qd0", "tau0", "v_max", "a_max", "robot", "tau_max
 
 _BOOK = re.compile(r"\b(MR|ETH|Siciliano|Featherstone|Khatib|Lynch|LaValle|Park|Craig|Corke|"
                    r"Spong|Choset|Sugihara|Kuffner|Karaman|Dubins|Reeds|Carpentier|Paden|Kahan|"
-                   r"Pieper|Zhang|Tsai|Ogata|Kalman|Anderson|Kautsky|Franklin|Van Dooren)\b")
+                   r"Pieper|Zhang|Tsai|Ogata|Kalman|Anderson|Kautsky|Franklin|Van Dooren|"
+                   r"Sutton|Thrun|Kaelbling|Pineau|Spaan|Cassandra|Puterman|Bellman)\b")
 _SHAPE = re.compile(r"\((?:\.\.\.|\d+|[A-Za-z]{1,3})'?\s*(?:[,)]|or\b)|\d\s*×\s*\d|\b[Ss]hapes?\b")
 
 

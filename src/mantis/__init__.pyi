@@ -169,3 +169,16 @@ from .control import (
     ErrorDynamics as ErrorDynamics, response_metrics as response_metrics,
     ResponseMetrics as ResponseMetrics, scaled_inertia as scaled_inertia,
     OperationalSpace as OperationalSpace, Impedance as Impedance)
+# mantis.uncertainty — MDPs and POMDPs (Sutton & Barto ch. 4; Thrun ch. 14–15; Kaelbling et al. 1998)
+from . import uncertainty as uncertainty
+from .uncertainty import (
+    MDP as MDP, MDPResult as MDPResult, MDPStatus as MDPStatus,
+    value_iteration as value_iteration, policy_iteration as policy_iteration,
+    q_values as q_values, GridMDP as GridMDP, grid_mdp as grid_mdp, plot_policy as plot_policy,
+    POMDP as POMDP, AlphaPolicy as AlphaPolicy, belief_update as belief_update,
+    BeliefUpdate as BeliefUpdate, BeliefStatus as BeliefStatus,
+    simulate_policy as simulate_policy, PolicyRun as PolicyRun,
+    PolicyRunStatus as PolicyRunStatus, POMDPResult as POMDPResult, POMDPStatus as POMDPStatus,
+    exact_value_iteration as exact_value_iteration, prune_alphas as prune_alphas, pbvi as pbvi,
+    sample_beliefs as sample_beliefs, tiger as tiger, corridor_pomdp as corridor_pomdp,
+    plot_alpha_vectors as plot_alpha_vectors)

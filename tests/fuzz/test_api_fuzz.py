@@ -177,7 +177,36 @@ TEMPLATES = {
     "kalman_predict": lambda c: ([[1.0, 0, 0], np.eye(3), SA, 0.1 * np.eye(3)],
                                  {"B": SB, "u": [1.0]}),
     "kalman_update": lambda c: ([[1.0, 0, 0], np.eye(3), [0.5], SC, [[0.1]]], {}),
+    # uncertainty: MDPs on a small grid world, POMDPs on tiger (TIGER_B beliefs below)
+    "grid_mdp": lambda c: ([GRID, (0, 0)], {"slip": 0.1, "step_cost": 1.0}),
+    "value_iteration": lambda c: ([_grid()], {"tol": 1e-6, "max_iters": 1000}),
+    "policy_iteration": lambda c: ([_grid()], {"max_iters": 100}),
+    "q_values": lambda c: ([_grid(), np.zeros(_grid().n_states)], {}),
+    "plot_policy": lambda c: ([mt.value_iteration(_grid()), _grid()], {"values": True}),
+    "tiger": lambda c: ([], {"discount": 0.95}),
+    "corridor_pomdp": lambda c: ([6], {"slip": 0.1, "accuracy": 0.9}),
+    "belief_update": lambda c: ([mt.tiger(), [0.5, 0.5], 0, 1], {}),
+    "exact_value_iteration": lambda c: ([mt.tiger()], {"horizon": 3, "tol": 1e-6}),
+    "prune_alphas": lambda c: ([[[1.0, 0, 0], [0, 1, 0], [0.2, 0.2, 0.2], [0.5, 0.5, 0]]],
+                               {"eps": 1e-9}),
+    "pbvi": lambda c: ([mt.tiger(), TIGER_B], {"horizon": 3, "tol": 1e-6}),
+    "sample_beliefs": lambda c: ([mt.tiger(), [0.5, 0.5], 10], {"seed": 0, "depth": 5}),
+    "simulate_policy": lambda c: ([mt.tiger(), _tiger_policy(), [0.5, 0.5], 5], {"seed": 0, "runs": 3}),
+    "plot_alpha_vectors": lambda c: ([_tiger_policy()], {}),
 }
+TIGER_B = np.array([[0.5, 0.5], [0.85, 0.15], [0.15, 0.85], [0.97, 0.03]])
+GRID = np.zeros((4, 5), bool)
+GRID[1, 1:4] = True
+
+
+@functools.lru_cache(None)
+def _grid():
+    return mt.grid_mdp(GRID, (0, 0), slip=0.1)
+
+
+@functools.lru_cache(None)
+def _tiger_policy():
+    return mt.exact_value_iteration(mt.tiger(), horizon=3).policy
 
 # A first call compiles its kernels (on a cold cache under CI load a dynamics kernel for an
 # unusual robot took 85–130 s): a "hang" is retried once per (function, hostile input) with

@@ -6,23 +6,23 @@ MDPs: the model (:class:`MDP`, dense or sparse transitions), :func:`value_iterat
 (:func:`grid_mdp`) and its policy drawn on the grid (:func:`plot_policy`).
 POMDPs: the model (:class:`POMDP`), the Bayes filter (:func:`belief_update`), alpha-vector
 policies (:class:`AlphaPolicy`), exact value iteration with incremental pruning
-(:func:`exact_value_iteration`, :func:`prune`), point-based value iteration (:func:`pbvi`,
+(:func:`exact_value_iteration`, :func:`prune_alphas`), point-based value iteration (:func:`pbvi`,
 :func:`sample_beliefs`), seeded simulation (:func:`simulate_policy`), the built-in
-:func:`tiger` and :func:`corridor` problems, and :func:`plot_alpha_vectors`.
+:func:`tiger` and :func:`corridor_pomdp` problems, and :func:`plot_alpha_vectors`.
 """
-from .incremental_pruning import exact_value_iteration, prune
+from .incremental_pruning import exact_value_iteration, prune_alphas
 from .mdp import MDP, MDPResult, MDPStatus, policy_iteration, q_values, value_iteration
 from .plots import plot_alpha_vectors, plot_policy
 from .point_based import pbvi, sample_beliefs
 from .pomdp import (POMDP, AlphaPolicy, BeliefStatus, BeliefUpdate, PolicyRun, PolicyRunStatus,
                     POMDPResult, POMDPStatus, belief_update, simulate_policy)
-from .problems import GridMDP, corridor, grid_mdp, tiger
+from .problems import GridMDP, corridor_pomdp, grid_mdp, tiger
 
 __all__ = ["MDP", "MDPResult", "MDPStatus", "value_iteration", "policy_iteration", "q_values",
            "GridMDP", "grid_mdp", "plot_policy", "POMDP", "AlphaPolicy", "belief_update",
            "BeliefUpdate", "BeliefStatus", "simulate_policy", "PolicyRun", "PolicyRunStatus",
-           "POMDPResult", "POMDPStatus", "exact_value_iteration", "prune", "pbvi",
-           "sample_beliefs", "tiger", "corridor", "plot_alpha_vectors"]
+           "POMDPResult", "POMDPStatus", "exact_value_iteration", "prune_alphas", "pbvi",
+           "sample_beliefs", "tiger", "corridor_pomdp", "plot_alpha_vectors"]
 
 # ---- motion under uncertainty (helper U2: obstacles, velocity_obstacles, preimage) ----------
 # U2 adds its imports here and extends __all__ by concatenation, e.g.

@@ -16,7 +16,7 @@ from .._validate import count, positive, to_float
 from ..errors import InvalidInputError, ShapeError
 from .pomdp import AlphaPolicy, POMDPResult, POMDPStatus, _pomdp
 
-__all__ = ["exact_value_iteration", "prune"]
+__all__ = ["exact_value_iteration", "prune_alphas"]
 
 _CAP = 2_000_000     # most candidate vectors one cross sum may build
 
@@ -124,7 +124,7 @@ def _lark(V, idx, eps):
     return np.sort(np.asarray(W, dtype=np.int64))
 
 
-def prune(alphas, *, eps=1e-9):
+def prune_alphas(alphas, *, eps=1e-9):
     """The indices of the alpha vectors that define max_k α_k · b somewhere on the belief
     simplex (Cassandra, Littman & Zhang 1997; White 1991: Lark's LP filter).
 

@@ -12,7 +12,7 @@ from ..errors import InvalidInputError, ShapeError
 from .mdp import MDP
 from .pomdp import POMDP
 
-__all__ = ["GridMDP", "grid_mdp", "tiger", "corridor"]
+__all__ = ["GridMDP", "grid_mdp", "tiger", "corridor_pomdp"]
 
 #: the moves of each connectivity, in ring order (row, column): N, E, S, W / N, NE, E, …
 _MOVES = {4: np.array([[-1, 0], [0, 1], [1, 0], [0, -1]]),
@@ -123,7 +123,7 @@ def tiger(*, discount=0.95):
                  observations=["hear-left", "hear-right"])
 
 
-def corridor(n=10, *, doors=None, goal=None, slip=0.1, accuracy=0.9, reward=10.0,
+def corridor_pomdp(n=10, *, doors=None, goal=None, slip=0.1, accuracy=0.9, reward=10.0,
              discount=0.95):
     """Robot localization in a corridor of ``n`` cells with doors (Thrun 15.1's door world as
     a POMDP): actions [left, right, declare], observations [no-door, door].
