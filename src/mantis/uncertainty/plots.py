@@ -17,6 +17,8 @@ __all__ = ["plot_policy", "plot_alpha_vectors"]
 
 
 def _axes(ax):
+    if ax is not None and not (hasattr(ax, "plot") and hasattr(ax, "figure")):
+        raise InvalidInputError(f"ax must be a matplotlib Axes or None, got {type(ax).__name__}")
     if ax is None:
         import matplotlib
         headless = (sys.platform.startswith("linux") and not os.environ.get("DISPLAY")
@@ -56,7 +58,7 @@ def plot_policy(result, grid, *, ax=None, values=True):
         goal = np.zeros(grid.n_states, bool)
         goal[grid.index[grid.goal[:, 0], grid.goal[:, 1]]] = True
         c = grid.cells[~goal]
-        ax.quiver(c[:, 1], c[:, 0], d[~goal, 1], -d[~goal, 0], angles="xy", pivot="middle",
+        ax.quiver(c[:, 1], c[:, 0], d[~goal, 1], d[~goal, 0], angles="xy", pivot="middle",
                   scale=1.4, scale_units="xy", width=0.004, color="white")
     ax.plot(grid.goal[:, 1], grid.goal[:, 0], "r*", ms=14)
     ax.set_xlim(-0.5, W - 0.5)
@@ -74,6 +76,10 @@ def plot_alpha_vectors(policy, *, ax=None, labels=None):
     pol = getattr(policy, "policy", policy)
     if not isinstance(pol, AlphaPolicy) or pol.n_states != 2:
         raise InvalidInputError("policy must hold alpha vectors over two states, (K, 2)")
+    if labels is not None and (isinstance(labels, str) or not hasattr(labels, "__len__")
+                               or len(labels) <= int(pol.actions.max())
+                               or not all(isinstance(x, str) for x in labels)):
+        raise InvalidInputError("labels must be a list of action names (str), one per action")
     ax = _axes(ax)
     x = np.linspace(0, 1, 201)
     Bs = np.c_[x, 1 - x]

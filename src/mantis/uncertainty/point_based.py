@@ -23,7 +23,8 @@ def sample_beliefs(pomdp, b0, n, *, depth=20, seed=None):
     """``n`` distinct beliefs (n, S) reached from ``b0`` by random exploration: walks with
     uniformly random actions, sampled states and observations, Bayes-filtered (Spaan & Vlassis
     2005 sec. 4; Pineau et al. 2003 sec. 3.2). ``b0`` comes first; walks restart every
-    ``depth`` steps. Fewer than ``n`` rows are returned only if fewer beliefs are reachable.
+    ``depth`` steps. Fewer than ``n`` rows come back when three rounds of walks find no new
+    belief (few are reachable).
     """
     m = _pomdp(pomdp)
     b = check_belief(b0, m.n_states, "b0")
@@ -34,7 +35,9 @@ def sample_beliefs(pomdp, b0, n, *, depth=20, seed=None):
     g = rng(seed)
     found = {np.round(b, 9).tobytes(): b}
     walkers = min(n, 64)
-    for _ in range(max(4, 4 * n // (walkers * depth) + 4)):
+    stale = 0
+    while len(found) < n and stale < 3:       # stop after three rounds that find nothing new
+        before = len(found)
         B = np.broadcast_to(b, (walkers, m.n_states)).copy()
         s = _categorical(B, g)
         for _ in range(depth):
@@ -46,30 +49,31 @@ def sample_beliefs(pomdp, b0, n, *, depth=20, seed=None):
             for x in B:
                 if len(found) < n:
                     found.setdefault(np.round(x, 9).tobytes(), x)
-        if len(found) >= n:
-            break
+        stale = stale + 1 if len(found) == before else 0
     return np.array(list(found.values()))
 
 
 def _point_backup(m, G, B):
     """(vectors (N, S), actions (N,)): the point-based backup of set G (K, S) at beliefs B."""
     g, O = m.discount, m.n_observations
-    best_v, best_a, best_x = None, None, None
+    best_v, best_a, best_x, best_k = None, None, None, None
     for a in range(m.n_actions):
         acc = np.broadcast_to(m.R[a], B.shape).copy()
+        ks = np.empty((B.shape[0], O), np.int64)
         for o in range(O):
             proj = g * m.tmul(a, m.Z[a, :, o][:, None] * G.T).T               # (K, S)
-            k = (B @ proj.T).argmax(axis=1)
-            acc += proj[k]
+            ks[:, o] = (B @ proj.T).argmax(axis=1)
+            acc += proj[ks[:, o]]
         val = np.einsum("ns,ns->n", B, acc)
         if best_v is None:
-            best_v, best_a, best_x = val, np.full(B.shape[0], a), acc
+            best_v, best_a, best_x, best_k = val, np.full(B.shape[0], a), acc, ks
         else:
             up = val > best_v
             best_v = np.where(up, val, best_v)
             best_a = np.where(up, a, best_a)
-            best_x[up] = acc[up]
-    return best_x, best_a, best_v
+            best_x[up], best_k[up] = acc[up], ks[up]
+    # a vector is fixed by its action and its choice per observation: the key for duplicates
+    return best_x, best_a, best_v, np.c_[best_a, best_k]
 
 
 def pbvi(pomdp, beliefs, *, horizon=None, tol=1e-6, max_iters=1000):
@@ -103,13 +107,15 @@ def pbvi(pomdp, beliefs, *, horizon=None, tol=1e-6, max_iters=1000):
     n = horizon if horizon is not None else max_iters
     status, res, k = POMDPStatus.MAX_ITERS, np.inf, 0
     for k in range(1, n + 1):
-        X, ac, val = _point_backup(m, G, B)
+        X, ac, val, key = _point_backup(m, G, B)
         if horizon is None:                   # monotone: keep a belief's old vector if better
             old = (B @ G.T).argmax(axis=1)
             worse = val < V
             X[worse], ac[worse], val[worse] = G[old[worse]], acts[old[worse]], V[worse]
-        X, first = np.unique(X, axis=0, return_index=True)
-        G, acts = X, ac[first]
+            key[worse] = -1
+            key[worse, 1] = old[worse]
+        _, first = np.unique(key, axis=0, return_index=True)
+        G, acts = X[first], ac[first]
         Vn = (B @ G.T).max(axis=1)
         res, V = float(np.max(np.abs(Vn - V))), Vn
         if horizon is None and res <= tol:

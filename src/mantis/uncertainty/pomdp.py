@@ -49,6 +49,7 @@ class POMDP:
         self.R = _expected_reward(R, self.T, A, S)
         self.discount = _discount(discount, one=True)
         self._mats = self.T if self.sparse else list(self.T)
+        self._matsT = [t.T.tocsr() for t in self.T] if self.sparse else [t.T for t in self.T]
         self._stack = (sp.vstack(self.T, format="csr") if self.sparse
                        else self.T.reshape(A * S, S))
         self.states = _names(states, S, "states")
@@ -65,7 +66,7 @@ class POMDP:
         for k in range(self.n_actions):
             rows = np.flatnonzero(a == k)
             if rows.size:
-                out[rows] = (self._mats[k].T @ b[rows].T).T
+                out[rows] = (self._matsT[k] @ b[rows].T).T
         return out
 
     def __repr__(self) -> str:
