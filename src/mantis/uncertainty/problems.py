@@ -132,7 +132,8 @@ def corridor_pomdp(n=10, *, doors=None, goal=None, slip=0.1, accuracy=0.9, rewar
     stop it). The door sensor reports the cell's truth with probability ``accuracy``.
     ``declare`` ends the episode (an absorbing ``done`` state, state n) and pays ``reward``
     at the ``goal`` cell, −``reward`` elsewhere. ``doors`` default to cells at 10 %, 40 % and
-    60 % of the corridor, ``goal`` to the middle. T is sparse: n + 1 states, 3 actions.
+    60 % of the corridor, ``goal`` to the middle. T is a list of 3 sparse (S, S), S = n + 1;
+    Z (3, S, 2).
     """
     n = count(n, "n", 2, 10**7)
     slip = positive(slip, "slip", zero=True)
