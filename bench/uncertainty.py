@@ -1,8 +1,9 @@
 """Benchmark: mantis.uncertainty against pymdptoolbox and pomdp_py, same process, same models.
 
-1. Value iteration on a sparse grid MDP of 10⁶ states (1000 × 1000, walls, slip 0.1, γ = 0.95)
-   next to pymdptoolbox's ValueIteration on the same sparse matrices (R as (S, A)); both stop
-   at the same target (mantis: bound ≤ tol; pymdptoolbox: span ≤ ε(1−γ)/γ), V compared.
+1. Value iteration on a sparse grid MDP of 10⁶ states (1000 × 1000, walls, slip 0.1, γ = 0.95);
+   pymdptoolbox's ValueIteration on the same sparse matrices (R as (S, A)) runs next to it on
+   the 100 × 100 grid (10⁴ states): at 10⁶ its input check allocates an S × S dense array.
+   Both stop at the same target (mantis: bound ≤ tol; pymdptoolbox: span ≤ ε(1−γ)/γ).
 2. Exact value iteration on tiger to horizon 50, and at short horizons next to pomdp_py's exact
    recursive belief value (policy-tree expansion, (|A||O|)^h) on its own tiger model.
 3. PBVI on the 1001-state corridor localization POMDP (300 sampled beliefs). pomdp_py has no
@@ -37,14 +38,20 @@ def grid_rows(side):
     g, t_build = timed(lambda: mt.grid_mdp(occ, (0, side - 1), slip=0.1, discount=0.95))
     tol = 1e-4
     ours, t_ours = timed(lambda: mt.value_iteration(g, tol=tol, max_iters=100_000))
+    name = f"VI grid {side}x{side} ({g.n_states} states)"
+    if g.n_states > 20_000:   # pymdptoolbox's input check forms (S,1) − (S,): S² floats
+        return [[name, fmt(t_ours), "—", "—",
+                 f"{ours.iterations} sweeps, bound {ours.bound:.0e}, build "
+                 f"{fmt(t_build).strip()}; pymdptoolbox cannot: its stochasticity check "
+                 f"allocates S² = {8 * g.n_states ** 2 / 2 ** 40:.1f} TiB"]]
     from mdptoolbox import mdp as tb
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         vi = tb.ValueIteration(g.T, g.R.T.copy(), 0.95, epsilon=tol, max_iter=100_000)
         _, t_tb = timed(vi.run)
     gap = np.ptp(ours.V - np.asarray(vi.V))    # equal up to a constant (its span rule)
-    return [[f"VI grid {side}x{side} ({g.n_states} states)", fmt(t_ours), fmt(t_tb),
-             f"{t_tb / t_ours:.1f}x", f"{ours.iterations} / {vi.iter} sweeps, span gap {gap:.1e}, "
+    return [[name, fmt(t_ours), fmt(t_tb), f"{t_tb / t_ours:.1f}x",
+             f"{ours.iterations} / {vi.iter} sweeps, span gap {gap:.1e}, "
              f"build {fmt(t_build).strip()}"]]
 
 
@@ -84,5 +91,6 @@ def pbvi_rows(n):
 
 if __name__ == "__main__":
     small = "--small" in sys.argv
-    rows = grid_rows(100 if small else 1000) + tiger_rows() + pbvi_rows(100 if small else 1000)
+    rows = grid_rows(100) + ([] if small else grid_rows(1000)) + tiger_rows() + \
+        pbvi_rows(100 if small else 1000)
     print(table(rows, ["case", "mantis", "anchor", "anchor/mantis", "notes"]))
