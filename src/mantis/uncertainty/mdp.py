@@ -106,7 +106,7 @@ class MDP:
         self._stack = sp.vstack(self.T, format="csr") if self.sparse else self.T.reshape(A * S, S)
 
     def backup(self, V):
-        """Q(a, s) = R(a, s) + γ Σ_s' T(a, s, s') V(s') for V (S,) → (A, S), or (S, N) → (A, S, N)."""
+        """Q(a, s) = R(a, s) + γ Σ_s' T(a, s, s') V(s'): V (S,) → (A, S), (S, N) → (A, S, N)."""
         tv = self._stack @ V
         return self.R.reshape(self.R.shape + (1,) * (V.ndim - 1)) + self.discount * tv.reshape(
             (self.n_actions, self.n_states) + V.shape[1:])
@@ -124,7 +124,8 @@ class MDP:
 
 def _mdp(mdp, name="mdp") -> MDP:
     if not isinstance(mdp, MDP):
-        raise InvalidInputError(f"{name} must be a mantis.uncertainty.MDP, got {type(mdp).__name__}")
+        raise InvalidInputError(f"{name} must be a mantis.uncertainty.MDP, "
+                                f"got {type(mdp).__name__}")
     return mdp
 
 

@@ -68,10 +68,10 @@ def plot_policy(result, grid, *, ax=None, values=True):
 
 
 def plot_alpha_vectors(policy, *, ax=None, labels=None):
-    """Draw a two-state value function V(b) = max_k α_k·b over b(s₀) ∈ [0, 1] (tiger: b(tiger-left)) and each alpha
-    vector as a line, coloured by action (Kaelbling et al. 1998 fig. 5). ``policy`` an
-    :class:`AlphaPolicy` or a POMDP result with alphas (K, 2); ``labels`` optional action
-    names. Returns the matplotlib Axes.
+    """Draw a two-state value function V(b) = max_k α_k·b over b(s₀) ∈ [0, 1] (tiger:
+    b(tiger-left)) and each alpha vector as a line, coloured by action (Kaelbling et al. 1998
+    fig. 5). ``policy`` an :class:`AlphaPolicy` or a POMDP result with alphas (K, 2);
+    ``labels`` optional action names. Returns the matplotlib Axes.
     """
     pol = getattr(policy, "policy", policy)
     if not isinstance(pol, AlphaPolicy) or pol.n_states != 2:

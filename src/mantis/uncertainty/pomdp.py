@@ -84,7 +84,8 @@ def _names(names, n, what):
 
 def _pomdp(p, name="pomdp") -> POMDP:
     if not isinstance(p, POMDP):
-        raise InvalidInputError(f"{name} must be a mantis.uncertainty.POMDP, got {type(p).__name__}")
+        raise InvalidInputError(f"{name} must be a mantis.uncertainty.POMDP, "
+                                f"got {type(p).__name__}")
     return p
 
 
