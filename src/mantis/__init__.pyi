@@ -225,3 +225,16 @@ from .vision import (
     interaction_matrix as interaction_matrix, ibvs_law as ibvs_law, pbvs_law as pbvs_law,
     camera_jacobian as camera_jacobian, camera_to_joint_velocity as camera_to_joint_velocity,
     simulate_servo as simulate_servo, ServoResult as ServoResult, ServoStatus as ServoStatus)
+# mantis.uncertainty — MDPs and POMDPs (Sutton & Barto ch. 4; Thrun ch. 14–15; Kaelbling et al. 1998)
+from . import uncertainty as uncertainty
+from .uncertainty import (
+    MDP as MDP, MDPResult as MDPResult, MDPStatus as MDPStatus,
+    value_iteration as value_iteration, policy_iteration as policy_iteration,
+    q_values as q_values, GridMDP as GridMDP, grid_mdp as grid_mdp, plot_policy as plot_policy,
+    POMDP as POMDP, AlphaPolicy as AlphaPolicy, belief_update as belief_update,
+    BeliefUpdate as BeliefUpdate, BeliefStatus as BeliefStatus,
+    simulate_policy as simulate_policy, PolicyRun as PolicyRun,
+    PolicyRunStatus as PolicyRunStatus, POMDPResult as POMDPResult, POMDPStatus as POMDPStatus,
+    exact_value_iteration as exact_value_iteration, prune_alphas as prune_alphas, pbvi as pbvi,
+    sample_beliefs as sample_beliefs, tiger as tiger, corridor_pomdp as corridor_pomdp,
+    plot_alpha_vectors as plot_alpha_vectors)
