@@ -107,11 +107,20 @@ def _vision():
     mt.project(cam, [[0.1, 0.0, 1.0], [0.0, 0.1, 2.0]])
 
 
+def _sensors():
+    import numpy as np
+
+    import mantis as mt
+    r = mt.models.load("panda")
+    q = np.tile(r.neutral(), (3, 1))
+    mt.imu_signals(r, q, q * 0.1, q * 0.01)
+
+
 #: name -> one small call of each kernel family (the README tour's functions).
 FAMILIES = {"spatial": _spatial, "kinematics": _kinematics, "ik": _ik,
             "analytic_ik": _analytic_ik, "dynamics": _dynamics, "simulate": _simulate,
             "control": _control, "trajectory": _trajectory, "planning": _planning,
-            "vision": _vision}
+            "vision": _vision, "sensors": _sensors}
 
 
 def _run(name):

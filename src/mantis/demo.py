@@ -366,6 +366,150 @@ def control(output: str):
     print(f"[{time.perf_counter() - t0:.2f} s]")
 
 
+def force_control(output: str):
+    import os
+
+    import mantis as mt
+    from mantis.control import HybridMotionForce, Impedance, Wall
+    _section("Force control (MR 11.6–11.7): a Panda pressing on a stiff wall while sliding")
+    t0 = time.perf_counter()
+    robot = mt.models.load("panda")
+    q0 = np.array([0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.8])
+    x0 = mt.fk(robot, q0)[:3, 3]
+    wall = Wall(x0 - [0, 0, 0.001], [0, 0, 1.0], stiffness=1e4)   # k = 10 kN/m, 1 mm below
+    fd = np.array([0.0, 0.0, -20.0])                                # push 20 N into it
+    laws = {"hybrid motion–force": HybridMotionForce(
+                robot, x0 + [0, 0.03, 0], 900.0, 60.0, kp_null=10.0, kd_null=5.0,
+                normal=wall, f_d=fd, kfp=1.0, kfi=20.0),
+            "impedance (K = 2000 N/m)": Impedance(
+                robot, x0 + [0, 0.03, -0.01], [800.0, 800.0, 2000.0], 120.0, kp_null=10.0,
+                kd_null=5.0)}
+    runs = {}
+    for name, law in laws.items():
+        t1 = time.perf_counter()
+        runs[name] = res = mt.simulate_control(robot, q0, np.zeros(7), law, q0, 2.0, dt=1e-3,
+                                               environment=wall, saturate=False)
+        y = mt.fk(robot, res.q[-1])[1, 3] - x0[1]
+        print(f"{name:26s} (compiled loop, wall inside RK4): {res.status.name}, final force "
+              f"{res.contact_force[-1, 2]:.2f} N, slid {1e3 * y:.2f} mm along y, "
+              f"{time.perf_counter() - t1:.3f} s")
+    os.makedirs(output, exist_ok=True)
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        fig, ax = plt.subplots(figsize=(6, 3.5))
+        for name, res in runs.items():
+            ax.plot(res.t, res.contact_force[:, 2], label=name)
+        ax.axhline(-fd[2], ls=":", c="k", label="F_d (hybrid)")
+        ax.set_xlabel("t [s]")
+        ax.set_ylabel("force on the wall [N]")
+        ax.legend()
+        fig.tight_layout()
+        png = os.path.join(output, "panda_force.png")
+        fig.savefig(png, dpi=90)
+        plt.close(fig)
+        print(f"  contact force vs desired: {png}")
+    except ImportError:
+        print("  (matplotlib not installed: force plot skipped)")
+    print(f"[{time.perf_counter() - t0:.2f} s]")
+
+
+def uncertainty(output: str):
+    import os
+
+    import mantis as mt
+    _section("Decisions under uncertainty: a grid world with slip (MDP) and the tiger POMDP")
+    t0 = time.perf_counter()
+    occ = np.zeros((12, 16), bool)
+    occ[2:10, 5] = True
+    occ[6, 8:14] = True
+    grid = mt.grid_mdp(occ, (0, 15), slip=0.2, discount=0.97)
+    vi = mt.value_iteration(grid, tol=1e-8)
+    pi = mt.policy_iteration(grid)
+    gap = float(np.abs(vi.V - pi.V).max())
+    print(f"  grid world {occ.shape[0]}x{occ.shape[1]}, slip 0.2: {grid.n_states} states; "
+          f"value iteration {vi.iterations} sweeps, policy iteration {pi.iterations} "
+          f"policies, |V_VI - V_PI| = {gap:.1e}")
+
+    tiger = mt.tiger()
+    for h in (1, 2, 3):
+        r = mt.exact_value_iteration(tiger, horizon=h)
+        print(f"  tiger horizon {h}: {r.n_vectors} alpha vectors, V(0.5) = "
+              f"{r.value([0.5, 0.5]):.4f}")
+    res = mt.exact_value_iteration(tiger, tol=1e-4)
+    print(f"  tiger, discount 0.95: {res.n_vectors} vectors after {res.iterations} exact "
+          f"backups, V(0.5) = {res.value([0.5, 0.5]):.3f} (tiger.95: 19.37), "
+          f"bound {res.bound:.0e}")
+    B = mt.sample_beliefs(tiger, [0.5, 0.5], 30, seed=0)
+    pb = mt.pbvi(tiger, B)
+    run = mt.simulate_policy(tiger, res, [0.5, 0.5], 100, runs=500, seed=0)
+    print(f"  PBVI on {len(B)} beliefs: V(0.5) = {pb.value([0.5, 0.5]):.3f} (a lower bound); "
+          f"500 simulated runs return {run.discounted_return.mean():.2f} on average")
+
+    os.makedirs(output, exist_ok=True)
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12, 4.5))
+        mt.plot_policy(vi, grid, ax=ax1)
+        mt.plot_alpha_vectors(res, ax=ax2, labels=tiger.actions)
+        ax2.set_xlabel("b(tiger-left)")
+        ax2.set_title("tiger: value over the belief and its alpha vectors")
+        png = os.path.join(output, "uncertainty.png")
+        fig.savefig(png, dpi=90)
+        plt.close(fig)
+        print(f"  policy on the grid, tiger value over the belief: {png}")
+    except ImportError:
+        print("  (matplotlib not installed: policy plot skipped)")
+    print(f"[{time.perf_counter() - t0:.2f} s]")
+
+
+def visual_servoing(output: str):
+    import os
+
+    import mantis as mt
+    _section("Vision (Corke 15; Chaumette & Hutchinson 2006): eye-in-hand IBVS and PBVS on the Panda")
+    t0 = time.perf_counter()
+    panda = mt.models.load("panda")
+    q_goal = np.array(panda.configurations["ready"])
+    K = np.array([[500.0, 0, 320], [0, 500.0, 240], [0, 0, 1]])      # 640 × 480 camera
+    T_F_C = mt.exp6([0, 0, 0.3, 0, 0, 0.05])                           # 5 cm off the flange
+    T_W_Cstar = mt.fk(panda, q_goal) @ T_F_C
+    centre = T_W_Cstar[:3, 3] + 0.5 * T_W_Cstar[:3, 2]                 # target 0.5 m ahead
+    points = centre + 0.06 * np.array([[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]])
+    q0 = q_goal + np.array([0.12, -0.1, 0.1, 0.12, -0.1, 0.1, -0.12])
+    runs = {}
+    for law in ("ibvs", "pbvs"):
+        t1 = time.perf_counter()
+        runs[law] = res = mt.simulate_servo(panda, q0, K, T_F_C, points, T_W_Cstar, law=law,
+                                            gain=1.0, dt=0.05, width=640, height=480)
+        pose = np.abs(res.T_W_C[-1] - T_W_Cstar).max()
+        print(f"{law.upper()}: {res.message}; {len(res.t) - 1} steps of 50 ms, feature error "
+              f"{res.error[0]:.1f} px → {res.error[-1]:.3f} px, camera pose error {pose:.1e}, "
+              f"{time.perf_counter() - t1:.2f} s")
+    os.makedirs(output, exist_ok=True)
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        fig, ax = plt.subplots(2, 2, figsize=(10, 7))
+        for row, res in zip(ax, runs.values()):
+            res.plot(axes=row, width=640, height=480)
+        fig.tight_layout()
+        png = os.path.join(output, "panda_visual_servoing.png")
+        fig.savefig(png, dpi=90)
+        plt.close(fig)
+        print(f"  feature trajectories and errors: {png}")
+    except ImportError:
+        print("  (matplotlib not installed: feature plot skipped)")
+    print(f"[{time.perf_counter() - t0:.2f} s]")
+
+
 def run(output: str = "demo-output") -> int:
     t0 = time.perf_counter()
     print("Mantis demo — each step prints what it did and how long it took.")
@@ -376,5 +520,8 @@ def run(output: str = "demo-output") -> int:
     trajectories(output)
     motion_planning(output)
     control(output)
+    force_control(output)
+    uncertainty(output)
+    visual_servoing(output)
     print(f"\ndone in {time.perf_counter() - t0:.2f} s")
     return 0
