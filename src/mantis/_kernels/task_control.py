@@ -66,7 +66,7 @@ V_FTIP = 6   # constant tip wrench [m, f] in the task frame (6)
 VN = 12
 
 
-@inline_kernel
+@kernel
 def contact(q, v, E, EI, fd, idd, T, J6, Jc, tt, f):
     """f (3,) = the total wall force on the robot at (q, q̇); tt (nv,) += Σ J_cᵀ f_i. Status."""
     n = q.shape[0]

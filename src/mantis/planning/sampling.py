@@ -345,7 +345,9 @@ def _roadmap(run, n_samples, k_of_n):
     a = np.repeat(np.arange(len(V)), k)
     b = nb[:, 1:].reshape(-1)
     e = np.unique(np.sort(np.stack([a, b], 1), axis=1), axis=0)
-    e = e[e[:, 0] != e[:, 1]]
+    # a neighbour at an infinite distance (coordinates near the float limit) comes back as
+    # index len(V): no edge
+    e = e[(e[:, 0] != e[:, 1]) & (e[:, 1] < len(V))]
     return V, e
 
 
@@ -357,9 +359,12 @@ def _lazy_prm(space, start, goal, n_samples, k_of_n, max_samples, time_limit, se
         return bad
     V, E = _roadmap(run, min(n_samples, max_samples), k_of_n)
     w = np.linalg.norm(V[E[:, 0]] - V[E[:, 1]], axis=1)
+    h = np.linalg.norm(V - run.goal, axis=1)
+    if not np.isfinite(h).all():
+        raise InvalidInputError("the distances between start, goal and the samples overflow "
+                                "(coordinates near the float limit): no roadmap can join them")
     state = np.zeros(len(E), np.int8)  # 0 unchecked, 1 free, −1 blocked (lazy: checked on demand)
     index = {(int(a), int(b)): i for i, (a, b) in enumerate(E)}
-    h = np.linalg.norm(V - run.goal, axis=1)
     expanded = 0
     while True:
         if run.out_of_time():

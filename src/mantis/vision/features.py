@@ -210,9 +210,12 @@ def harris_corners(image, *, num=None, min_distance=3, threshold=0.01, k=0.04, b
     subpixel : refine each corner to the vertex of the quadratic through its 3 × 3
         neighbourhood (else integers).
 
+    A bright square whose corner lies at (4.5, 4.5) (the pixel edge): Harris' response peaks
+    inside the L-corner, here 0.7 px inward.
+
     >>> img = np.zeros((20, 20)); img[5:15, 5:15] = 1.0
     >>> harris_corners(img, sigma=1.0).round(1).tolist()[:1]
-    [[4.5, 4.5]]
+    [[5.2, 5.2]]
     """
     R = harris(image, k=k, block=block, sigma=sigma, aperture=aperture, border=border)
     return peaks(R, min_distance=min_distance, threshold=threshold, num=num, subpixel=subpixel)
