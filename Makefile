@@ -21,7 +21,9 @@ demo: $(VENV)/.core
 	$(BIN)/mantis warmup
 	$(BIN)/mantis demo
 
+# the kernel families compile first, one process per core (the suite itself runs in one process)
 test: $(VENV)/.dev
+	$(BIN)/mantis warmup
 	$(BIN)/python -m pytest src tests -q
 
 # the fuzzing suite at full size (10⁴ URDF mutations, 10⁴ API calls; `make test` runs a slice);
