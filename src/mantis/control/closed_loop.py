@@ -146,6 +146,22 @@ def _references(reference, n, tj):
     return R
 
 
+def _joint_limits(x, default, n, name):
+    """(n,) bounds from a scalar or (n,) ``x`` (None: ``default``, the robot's limits); a bound
+    ≤ 0 or inf means none (inf)."""
+    if x is None:
+        a = np.array(default, dtype=float)
+    else:
+        a = to_float(x, name)
+        if a.ndim > 1 or (a.ndim == 1 and a.shape != (n,)):
+            raise ShapeError(name, f"a scalar or ({n},)", a.shape)
+        if np.isnan(a).any():
+            fail(NONFINITE, name, a)
+        a = np.array(np.broadcast_to(a, (n,)), dtype=float)
+    a[~(a > 0)] = np.inf
+    return a
+
+
 def _noise_std(x, n, name):
     a = to_float(x, name)
     if a.ndim > 1 or (a.ndim == 1 and a.shape != (n,)):
@@ -272,16 +288,7 @@ def simulate_control(robot, q0, qd0, controller, reference, t_final, *, dt=1e-3,
     R = np.ascontiguousarray(_references(reference, n, tj - t0))
     if saturate not in (True, False):
         raise InvalidInputError(f"saturate must be True or False, got {saturate!r}")
-    if tau_limit is None:
-        TL = np.array(robot.effort_limit, dtype=float)
-    else:
-        TL = to_float(tau_limit, "tau_limit")
-        if TL.ndim > 1 or (TL.ndim == 1 and TL.shape != (n,)):
-            raise ShapeError("tau_limit", f"a scalar or ({n},)", TL.shape)
-        if np.isnan(TL).any():
-            fail(NONFINITE, "tau_limit", TL)
-        TL = np.array(np.broadcast_to(TL, (n,)), dtype=float)
-    TL[~(TL > 0)] = np.inf
+    TL = _joint_limits(tau_limit, robot.effort_limit, n, "tau_limit")
     if not saturate:
         TL[:] = np.inf
     sq = _noise_std(noise_q, n, "noise_q")

@@ -29,6 +29,7 @@ from .._result import Result, Status
 from .._validate import NONFINITE, count, fail, positive, to_float
 from ..errors import InvalidInputError, MantisError, ShapeError, SingularityError
 from ..model.robot import Robot as _Robot, not_robot as _not_robot
+from .closed_loop import _joint_limits, _noise_std
 from .laws import _definite, _fixed_base, _gain, _matrix, _vector
 
 __all__ = ["JointVelocity", "TaskSpaceVelocity", "desired_twist", "simulate_velocity_control",
@@ -431,21 +432,8 @@ def simulate_velocity_control(robot, q0, law, reference, t_final, *, dt=1e-3, su
     elif not isinstance(law, JointVelocity) and not callable(law):
         raise InvalidInputError("law must be JointVelocity, TaskSpaceVelocity or a callable "
                                 "law(t, q, ref) -> u (nv,)")
-    if velocity_limit is None:
-        VL = np.array(robot.velocity_limit, dtype=float)
-    else:
-        VL = to_float(velocity_limit, "velocity_limit")
-        if VL.ndim > 1 or (VL.ndim == 1 and VL.shape != (n,)):
-            raise ShapeError("velocity_limit", f"a scalar or ({n},)", VL.shape)
-        if np.isnan(VL).any():
-            fail(NONFINITE, "velocity_limit", VL)
-        VL = np.array(np.broadcast_to(VL, (n,)), dtype=float)
-    VL[~(VL > 0)] = np.inf
-    sd = to_float(noise, "noise")
-    if sd.ndim > 1 or (sd.ndim == 1 and sd.shape != (n,)):
-        raise ShapeError("noise", f"a scalar or ({n},)", sd.shape)
-    if not np.isfinite(sd).all() or (sd < 0).any():
-        raise InvalidInputError("noise must be finite and ≥ 0")
+    VL = _joint_limits(velocity_limit, robot.velocity_limit, n, "velocity_limit")
+    sd = _noise_std(noise, n, "noise")
     tj = dt * np.arange(N + 1)
     NZ = np.zeros((N + 1, n))
     if (sd > 0).any():
