@@ -251,6 +251,19 @@ def _support(s, dx, dy, dz, si, V, AP, AJ, HT, T):
     return x, y, z
 
 
+@inline_kernel
+def _known(W, k, wx, wy, wz, vv):
+    """True when the support point w is (to rounding, |v|² = vv) one of the simplex's W[:k]:
+    GJK can make no more progress."""
+    for j in range(k):
+        ex = W[j, 0] - wx
+        ey = W[j, 1] - wy
+        ez = W[j, 2] - wz
+        if ex * ex + ey * ey + ez * ez <= 1e-26 + 1e-20 * vv:
+            return True
+    return False
+
+
 @kernel
 def gjk_hit(a, b, tau, vx, vy, vz, si, V, AP, AJ, HT, T, W, v, dv):
     """True when the cores of shapes a and b are within ``tau`` of each other (GJK with early
@@ -274,14 +287,7 @@ def gjk_hit(a, b, tau, vx, vy, vz, si, V, AP, AJ, HT, T, W, v, dv):
             break
         if k > 0 and vv - vw <= 1e-12 * vv:
             break  # converged to within rounding of tau: conservative hit
-        dup = False
-        for j in range(k):
-            ex = W[j, 0] - wx
-            ey = W[j, 1] - wy
-            ez = W[j, 2] - wz
-            if ex * ex + ey * ey + ez * ez <= 1e-26 + 1e-20 * vv:
-                dup = True
-        if dup:
+        if _known(W, k, wx, wy, wz, vv):
             break
         W[k, 0] = wx
         W[k, 1] = wy
@@ -324,14 +330,7 @@ def gjk_distance(a, b, bound, vx, vy, vz, si, V, AP, AJ, HT, T, W, v):
             return vw / math.sqrt(vv)  # a separating plane at least ``bound`` away
         if k > 0 and vv - vw <= 1e-10 * vv:
             return ub  # converged: |v| − dist ≤ 1e-10 |v|
-        dup = False
-        for j in range(k):
-            ex = W[j, 0] - wx
-            ey = W[j, 1] - wy
-            ez = W[j, 2] - wz
-            if ex * ex + ey * ey + ez * ez <= 1e-26 + 1e-20 * vv:
-                dup = True
-        if dup:
+        if _known(W, k, wx, wy, wz, vv):
             return ub  # no new support point: v is the nearest point
         W[k, 0] = wx
         W[k, 1] = wy
