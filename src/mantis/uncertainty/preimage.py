@@ -36,6 +36,7 @@ from .._result import Result, Status
 from .._validate import rng as _rng
 from .._validate import to_float
 from ..errors import InvalidInputError, ShapeError
+from .obstacles import _real
 
 __all__ = ["CompliantWorld", "compliant_world", "compliant_motion", "backprojection",
            "backchain", "BackchainResult", "BackchainStatus", "execute_backchain",
@@ -137,13 +138,13 @@ def compliant_world(obstacles, goal, *, bounds, uncertainty=0.15, friction=0.25,
         raise InvalidInputError("obstacles must be a list of convex polygons (k, 2)")
     obs = [_convex_ccw(P, f"obstacles[{k}]") for k, P in enumerate(obstacles)]
     g = _convex_ccw(goal, "goal")
-    a = _number(uncertainty, "uncertainty")
+    a = _real(uncertainty, "uncertainty")
     if not 0 <= a < np.pi / 2:
         raise InvalidInputError(f"uncertainty must be an angle in [0, π/2), got {a:g}")
-    mu = _number(friction, "friction")
+    mu = _real(friction, "friction")
     if not 0 <= mu <= 1e6:
         raise InvalidInputError(f"friction must be ≥ 0, got {mu:g}")
-    h = _number(cell, "cell")
+    h = _real(cell, "cell")
     if not h > 0:
         raise InvalidInputError(f"cell must be positive, got {h:g}")
     n = np.ceil((b[2] - b[0]) / h) * np.ceil((b[3] - b[1]) / h)
@@ -154,15 +155,6 @@ def compliant_world(obstacles, goal, *, bounds, uncertainty=0.15, friction=0.25,
         raise InvalidInputError("goal contains no whole free cell of the grid; use a smaller cell "
                                 "or a larger goal")
     return w
-
-
-def _number(x, name):
-    if isinstance(x, (bool, np.bool_)) or not isinstance(x, (int, float, np.integer, np.floating)):
-        raise InvalidInputError(f"{name} must be a real number, got {type(x).__name__}")
-    v = float(x)
-    if not np.isfinite(v):
-        raise InvalidInputError(f"{name} must be finite, got {v}")
-    return v
 
 
 def _substep(world, X, D, delta):
@@ -311,7 +303,7 @@ def _check_world(world):
 
 
 def _command(c, name="command"):
-    v = _number(c, name)
+    v = _real(c, name)
     if abs(v) > 1e6:
         raise InvalidInputError(f"{name} must be an angle in radians, got {v:g}")
     return v
@@ -423,7 +415,7 @@ def compliant_motion(world, x, directions, *, length=None) -> np.ndarray:
         raise InvalidInputError("x and directions must be finite")
     if not world.free(X).all():
         raise InvalidInputError("x: every start must be in free space")
-    L = 0.5 * world.cell if length is None else _number(length, "length")
+    L = 0.5 * world.cell if length is None else _real(length, "length")
     if not 0 < L <= 1e4 * world.cell:
         raise InvalidInputError(f"length must be in (0, {1e4 * world.cell:g}], got {L:g}")
     D = np.stack([np.cos(A), np.sin(A)], 1)
